@@ -1,0 +1,269 @@
+// Fetching a hosted ASF/AMC file for a share link, with progress and one clear message per failure.
+//
+// Every message is plain text meant for textContent: nothing from a URL or a response is ever put
+// into the page as HTML. `fetch` is injected so the failure paths are testable in Node.
+
+export type ClipFileKind = 'asf' | 'amc';
+
+export type ClipFetchErrorKind =
+  /** Not an absolute http(s) URL. */
+  | 'bad-url'
+  /** HTTP 404 or 410. */
+  | 'not-found'
+  /** Any other non-2xx status. */
+  | 'http-status'
+  /** fetch() failed for a cross-origin URL: CORS refused, or the host is unreachable (a page cannot tell which). */
+  | 'not-allowed'
+  /** fetch() failed for a same-origin URL: offline or the server is down. */
+  | 'network'
+  /** The response is a web page (e.g. a 200 fallback page or a viewer page), not the file. */
+  | 'html'
+  | 'not-asf'
+  | 'not-amc'
+  /** Over the size limit (by Content-Length or while streaming). */
+  | 'too-large'
+  | 'aborted';
+
+const FILE_LABEL: Record<ClipFileKind, string> = { asf: 'skeleton file (ASF)', amc: 'motion file (AMC)' };
+
+export class ClipFetchError extends Error {
+  override readonly name = 'ClipFetchError';
+  constructor(
+    readonly kind: ClipFetchErrorKind,
+    readonly url: string,
+    readonly fileKind: ClipFileKind,
+    message: string,
+    readonly status?: number,
+    options?: { cause?: unknown },
+  ) {
+    super(message, options);
+  }
+}
+
+export function isClipFetchError(e: unknown): e is ClipFetchError {
+  return e instanceof ClipFetchError;
+}
+
+/**
+ * 64 MiB. The largest CMU AMC files are about 10 MB (a few minutes at 120 Hz); parsing and holding
+ * the motion costs several times the text size, so much larger files would stall a phone.
+ */
+export const MAX_CLIP_BYTES = 64 * 1024 * 1024;
+
+export interface FetchProgress {
+  url: string;
+  /** Bytes received so far (decoded body bytes). */
+  loaded: number;
+  /** Expected bytes from Content-Length, or undefined when unknown (absent, or compressed transfer). */
+  total: number | undefined;
+}
+
+export interface FetchClipOptions {
+  fetch?: typeof globalThis.fetch;
+  signal?: AbortSignal;
+  onProgress?: (progress: FetchProgress) => void;
+  maxBytes?: number;
+  /** Origin of the page, to tell a CORS refusal from a network failure. Defaults to location.origin. */
+  pageOrigin?: string;
+}
+
+export interface FetchedClipFile {
+  /** Final URL (after redirects). */
+  url: string;
+  text: string;
+  bytes: number;
+}
+
+function formatBytes(n: number): string {
+  return n >= 1024 * 1024 ? `${(n / (1024 * 1024)).toFixed(1)} MB` : `${Math.ceil(n / 1024)} KB`;
+}
+
+function isAbort(e: unknown, signal: AbortSignal | undefined): boolean {
+  return signal?.aborted === true || (e instanceof Error && e.name === 'AbortError');
+}
+
+/**
+ * Why `text` (the start of a file, or all of it) is not the expected kind, or undefined when it
+ * looks right. `complete` = the whole file is here (markers may come after the first chunk).
+ */
+export function sniffClipText(text: string, fileKind: ClipFileKind, complete: boolean): { kind: ClipFetchErrorKind; reason: string } | undefined {
+  const head = text.replace(/^\uFEFF/, '').trimStart();
+  if (head.startsWith('<')) {
+    return { kind: 'html', reason: 'a web page (HTML) came back instead of the file; the link must point at the file itself' };
+  }
+  const notKind: ClipFetchErrorKind = fileKind === 'asf' ? 'not-asf' : 'not-amc';
+  if (text.slice(0, 4096).includes('\u0000')) {
+    return { kind: notKind, reason: 'it is a binary file (for example a zip archive), not text' };
+  }
+  if (/^HIERARCHY\b/.test(head)) return { kind: notKind, reason: 'it is a BVH file; a share link needs an ASF skeleton and an AMC motion' };
+  if (!complete) return undefined;
+  const isAsf = /^\s*:(bonedata|root)\b/m.test(text);
+  const isAmc = /^\s*:FULLY-SPECIFIED\b/im.test(text) || /^\s*\d+\s*$/m.test(text);
+  if (fileKind === 'asf' && !isAsf) {
+    return { kind: notKind, reason: isAmc ? 'it looks like an AMC motion file; the asf= link must point at the skeleton' : 'it has no ":root" or ":bonedata" section' };
+  }
+  if (fileKind === 'amc' && !isAmc) {
+    return { kind: notKind, reason: isAsf ? 'it looks like an ASF skeleton file; the amc= link must point at the motion' : 'it has no ":FULLY-SPECIFIED" header and no frame lines' };
+  }
+  return undefined;
+}
+
+/** Fetch one ASF or AMC file as text. Rejects only with ClipFetchError. */
+export async function fetchClipText(url: string, fileKind: ClipFileKind, options: FetchClipOptions = {}): Promise<FetchedClipFile> {
+  const label = FILE_LABEL[fileKind];
+  const maxBytes = options.maxBytes ?? MAX_CLIP_BYTES;
+  const signal = options.signal;
+  const fail = (kind: ClipFetchErrorKind, message: string, status?: number, cause?: unknown): never => {
+    throw new ClipFetchError(kind, url, fileKind, message, status, cause === undefined ? undefined : { cause });
+  };
+
+  let parsed: URL;
+  try {
+    parsed = new URL(url);
+  } catch {
+    return fail('bad-url', `The ${label} link "${url}" is not a valid URL.`);
+  }
+  if (parsed.protocol !== 'http:' && parsed.protocol !== 'https:') {
+    return fail('bad-url', `The ${label} link ${url} uses ${parsed.protocol}; only http and https links can be opened.`);
+  }
+  const fetchImpl = options.fetch ?? globalThis.fetch.bind(globalThis);
+  if (signal?.aborted) return fail('aborted', `Loading the ${label} was cancelled.`);
+
+  let response: Response;
+  try {
+    // No cookies: a public file needs none, and `Access-Control-Allow-Origin: *` only works without them.
+    response = await fetchImpl(parsed.href, { signal, credentials: 'omit', mode: 'cors', redirect: 'follow' });
+  } catch (e) {
+    if (isAbort(e, signal)) return fail('aborted', `Loading the ${label} was cancelled.`, undefined, e);
+    const pageOrigin = options.pageOrigin ?? (globalThis as { location?: { origin?: string } }).location?.origin;
+    if (pageOrigin !== undefined && parsed.origin !== pageOrigin) {
+      return fail(
+        'not-allowed',
+        `The ${label} at ${url} could not be read: its host (${parsed.origin}) did not allow this page to load it, ` +
+          `or could not be reached. To allow it, the host must send the header "Access-Control-Allow-Origin: *" ` +
+          `(or "Access-Control-Allow-Origin: ${pageOrigin}") with the file.`,
+        undefined,
+        e,
+      );
+    }
+    return fail('network', `The ${label} at ${url} could not be loaded: the server could not be reached (network error).`, undefined, e);
+  }
+
+  const finalUrl = response.url || parsed.href;
+  const cancelBody = (): void => {
+    void response.body?.cancel().catch(() => undefined);
+  };
+  if (!response.ok) {
+    cancelBody();
+    if (response.status === 404 || response.status === 410) {
+      return fail('not-found', `The ${label} was not found at ${url} (HTTP ${response.status}).`, response.status);
+    }
+    const statusText = response.statusText ? ` ${response.statusText}` : '';
+    return fail('http-status', `The server answered HTTP ${response.status}${statusText} for the ${label} at ${url}.`, response.status);
+  }
+
+  const lengthHeader = response.headers.get('content-length');
+  const declared = lengthHeader !== null && /^\d+$/.test(lengthHeader.trim()) ? Number(lengthHeader) : undefined;
+  if (declared !== undefined && declared > maxBytes) {
+    cancelBody();
+    return fail('too-large', `The ${label} at ${url} is ${formatBytes(declared)}; files up to ${formatBytes(maxBytes)} can be opened.`, response.status);
+  }
+  // With Content-Encoding the header counts compressed bytes, but the stream yields decoded ones.
+  let total = response.headers.get('content-encoding') ? undefined : declared;
+
+  const decoder = new TextDecoder('utf-8');
+  const pieces: string[] = [];
+  let loaded = 0;
+  let sniffed = false;
+  options.onProgress?.({ url: finalUrl, loaded, total });
+  const body = response.body;
+  if (body !== null) {
+    const reader = body.getReader();
+    try {
+      for (;;) {
+        const { done, value } = await reader.read();
+        if (done) break;
+        loaded += value.byteLength;
+        if (loaded > maxBytes) {
+          void reader.cancel().catch(() => undefined);
+          return fail('too-large', `The ${label} at ${url} is larger than ${formatBytes(maxBytes)}, the most that can be opened.`, response.status);
+        }
+        pieces.push(decoder.decode(value, { stream: true }));
+        if (!sniffed) {
+          // Reject a web page or a binary at the first chunk instead of downloading all of it.
+          sniffed = true;
+          const problem = sniffClipText(pieces[0], fileKind, false);
+          if (problem) {
+            void reader.cancel().catch(() => undefined);
+            return fail(problem.kind, `${url} is not an ${fileKind.toUpperCase()} file: ${problem.reason}.`, response.status);
+          }
+        }
+        if (total !== undefined && loaded > total) total = undefined; // the header lied; show indeterminate progress
+        options.onProgress?.({ url: finalUrl, loaded, total });
+      }
+    } catch (e) {
+      if (e instanceof ClipFetchError) throw e;
+      if (isAbort(e, signal)) return fail('aborted', `Loading the ${label} was cancelled.`, undefined, e);
+      return fail('network', `The connection broke while loading the ${label} at ${url} (after ${formatBytes(loaded)}).`, response.status, e);
+    } finally {
+      reader.releaseLock();
+    }
+  }
+  pieces.push(decoder.decode());
+  const text = pieces.join('');
+  const problem = sniffClipText(text, fileKind, true);
+  if (problem) {
+    const message = text.trim() === '' ? `${url} is empty; expected an ${fileKind.toUpperCase()} file.` : `${url} is not an ${fileKind.toUpperCase()} file: ${problem.reason}.`;
+    return fail(problem.kind, message, response.status);
+  }
+  return { url: finalUrl, text, bytes: loaded };
+}
+
+export interface PairProgress {
+  /** Bytes of both files received so far. */
+  loaded: number;
+  /** Sum of both Content-Lengths once both are known, else undefined. */
+  total: number | undefined;
+}
+
+/**
+ * Fetch an ASF and its AMC in parallel with combined progress. The first failure aborts the other
+ * download and is the one reported.
+ */
+export async function fetchClipPair(
+  source: { asf: string; amc: string },
+  options: Omit<FetchClipOptions, 'onProgress'> & { onProgress?: (p: PairProgress) => void } = {},
+): Promise<{ asf: FetchedClipFile; amc: FetchedClipFile }> {
+  const inner = new AbortController();
+  const outer = options.signal;
+  const forward = (): void => inner.abort(outer?.reason);
+  if (outer?.aborted) forward();
+  else outer?.addEventListener('abort', forward, { once: true });
+  const parts: Record<ClipFileKind, FetchProgress | undefined> = { asf: undefined, amc: undefined };
+  const report = (kind: ClipFileKind) => (p: FetchProgress): void => {
+    parts[kind] = p;
+    const a = parts.asf;
+    const m = parts.amc;
+    const loaded = (a?.loaded ?? 0) + (m?.loaded ?? 0);
+    const total = a?.total !== undefined && m?.total !== undefined ? a.total + m.total : undefined;
+    options.onProgress?.({ loaded, total });
+  };
+  const one = (kind: ClipFileKind, url: string): Promise<FetchedClipFile> =>
+    fetchClipText(url, kind, { ...options, signal: inner.signal, onProgress: report(kind) }).catch((e: unknown) => {
+      inner.abort();
+      throw e;
+    });
+  try {
+    const results = await Promise.allSettled([one('asf', source.asf), one('amc', source.amc)]);
+    // Report the real cause, not the 'aborted' that it caused in the other download.
+    const failures = results.filter((r): r is PromiseRejectedResult => r.status === 'rejected').map((r) => r.reason as unknown);
+    if (failures.length > 0) {
+      const real = failures.find((e) => !(e instanceof ClipFetchError && e.kind === 'aborted'));
+      throw real ?? failures[0];
+    }
+    const [asf, amc] = results as [PromiseFulfilledResult<FetchedClipFile>, PromiseFulfilledResult<FetchedClipFile>];
+    return { asf: asf.value, amc: amc.value };
+  } finally {
+    outer?.removeEventListener('abort', forward);
+  }
+}
