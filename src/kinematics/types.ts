@@ -10,6 +10,8 @@
 //   So a point p given in rest-pose world space moves to  G * (p - restStart) + start.
 // - Positions are in the pose's units (see Units), Y up, ASF world axes.
 
+import type { Dof } from '../formats/types.ts';
+
 export type Units = 'file' | 'meters' | 'inches';
 
 export interface Skeleton {
@@ -29,6 +31,19 @@ export interface Skeleton {
   lengthUnit: number;
   /** Lookup of a bone index by name; -1 when absent. */
   indexOf(name: string): number;
+  /**
+   * The bone's local frame in the rest pose, C, row-major 3x3 (9 per bone): built from the ASF `axis`
+   * (root: `orientation`) about fixed axes in the bone's order token, e.g. XYZ => C = Rz Ry Rx.
+   * AMC rotations are expressed in this frame: local rotation L = C M C^-1 (C^-1 = C^T).
+   */
+  axes: Float64Array;
+  /** Per bone, the AMC channels it reads, in file order (root: the :root `order`; empty: no motion). */
+  dofs: Dof[][];
+  /** Rest position of the root (ASF :root position), file units. */
+  rootPosition: Float64Array;
+  /** Index into AsfData.bones of each bone (-1 for the root): bone order may differ from ASF order
+   *  only when the ASF lists a child before its parent. */
+  asfIndex: Int32Array;
 }
 
 /** One FK result. Allocate once with createPose(), reuse for every frame. */
