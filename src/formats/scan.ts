@@ -36,13 +36,8 @@ const POW10 = [
 ];
 const MAX_EXACT_INT = 9007199254740991; // 2^53 - 1
 
-/**
- * Result of the last scanNumber call: the index just past the number. A module-level slot instead of
- * a returned object keeps the per-value path allocation-free.
- */
-export let scanEnd = 0;
 
-/** scanNumber's verdicts, returned as NaN-free sentinels through scanStatus. */
+/** scanNumber's verdicts, reported in scanned.status. */
 export const SCAN_OK = 0;
 /** No number starts here (not a sign, digit or dot followed by a digit). */
 export const SCAN_NONE = 1;
@@ -50,14 +45,20 @@ export const SCAN_NONE = 1;
 export const SCAN_MALFORMED = 2;
 /** A number too large for a float64 (it would become Infinity). */
 export const SCAN_OVERFLOW = 3;
-export let scanStatus = SCAN_OK;
+
+/**
+ * Result of the last scanNumber call: `end` is the index just past the number, `status` one of the
+ * SCAN_* verdicts. One shared mutable record instead of a returned object keeps the per-value path
+ * allocation-free (parsing is synchronous, so calls never interleave).
+ */
+export const scanned = { end: 0, status: SCAN_OK };
 
 /**
  * Parses a decimal number starting at `pos` (optional sign, digits, optional fraction, optional
  * exponent) and returns it as a correctly rounded float64. The token must end at a blank, a line end,
  * `#`, `)` or the end of the text; anything else glued on makes it malformed. Text such as `NaN` or
- * `Infinity` is never a number here. Sets scanEnd and scanStatus; the return value is meaningful only
- * when scanStatus === SCAN_OK.
+ * `Infinity` is never a number here. Sets scanned.end and scanned.status; the return value is meaningful
+ * only when scanned.status === SCAN_OK.
  *
  * Digits are accumulated as an integer mantissa and scaled once by an exact power of ten, which is
  * exact for up to 15 significant digits and |exponent| <= 22, i.e. every value a mocap file writes;
@@ -112,9 +113,9 @@ export function scanNumber(text: string, pos: number): number {
     }
   }
   if (digits === 0) {
-    scanEnd = pos;
+    scanned.end = pos;
     // Nothing consumed: no number here. A sign or dot alone (`-`, `-inf`, `.x`): malformed.
-    scanStatus = pos === start ? SCAN_NONE : SCAN_MALFORMED;
+    scanned.status = pos === start ? SCAN_NONE : SCAN_MALFORMED;
     return 0;
   }
   exponent += dropped;
@@ -128,8 +129,8 @@ export function scanNumber(text: string, pos: number): number {
       c = pos < n ? text.charCodeAt(pos) : -1;
     }
     if (!(c >= CH_0 && c <= CH_9)) {
-      scanEnd = pos;
-      scanStatus = SCAN_MALFORMED;
+      scanned.end = pos;
+      scanned.status = SCAN_MALFORMED;
       return 0;
     }
     let e = 0;
@@ -141,10 +142,10 @@ export function scanNumber(text: string, pos: number): number {
     }
     exponent += expNegative ? -e : e;
   }
-  scanEnd = pos;
+  scanned.end = pos;
   if (!(c === -1 || c === CH_SPACE || c === CH_TAB || c === CH_LF || c === CH_CR || c === CH_HASH ||
       c === CH_RPAREN || c === 12 || c === 11)) {
-    scanStatus = SCAN_MALFORMED;
+    scanned.status = SCAN_MALFORMED;
     return 0;
   }
   let value: number;
@@ -156,9 +157,9 @@ export function scanNumber(text: string, pos: number): number {
     value = Math.abs(Number(text.slice(start, pos)));
   }
   if (value === Infinity || value !== value) {
-    scanStatus = SCAN_OVERFLOW;
+    scanned.status = SCAN_OVERFLOW;
     return 0;
   }
-  scanStatus = SCAN_OK;
+  scanned.status = SCAN_OK;
   return negative ? -value : value;
 }
