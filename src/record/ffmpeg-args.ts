@@ -1,0 +1,115 @@
+// ffmpeg command lines for the segmented ffmpeg.wasm pipeline (pure; unit-tested in Node).
+//
+// Why segments: ffmpeg.wasm's exec() is synchronous inside its worker and reads only files that exist
+// in its in-memory FS, so a long recording cannot be piped into one encoder process. Instead every
+// chunk of N raw RGBA frames becomes one file, is encoded to a complete segment of the final format,
+// and is deleted; at the end the concat demuxer joins the segments with `-c copy` (no re-encode). Raw
+// memory stays at about two chunks whatever the length.
+import type { RecordOptions } from './types.ts';
+
+/** Formats the ffmpeg path encodes (png is a canvas snapshot, see snapshot.ts). */
+export type FfmpegVideoFormat = 'mp4' | 'webm' | 'mpg' | 'gif';
+
+export interface SegmentSpec {
+  format: FfmpegVideoFormat;
+  width: number;
+  height: number;
+  fps: number;
+}
+
+export const SEGMENT_EXTENSION: Record<FfmpegVideoFormat, string> = { mp4: 'mp4', webm: 'webm', mpg: 'mpg', gif: 'gif' };
+
+/** Raw input: RGBA, top row first, exactly the FrameSource layout. */
+function rawInput(spec: SegmentSpec, file: string): string[] {
+  return ['-f', 'rawvideo', '-pix_fmt', 'rgba', '-s', `${spec.width}x${spec.height}`, '-framerate', String(spec.fps), '-i', file];
+}
+
+/**
+ * VP8 target bitrate, bits/s: about 0.1 bit per pixel per frame (2.8 Mbit/s at 720p30), the usual
+ * figure for screen-like content at good quality.
+ */
+export function vp8Bitrate(spec: SegmentSpec): number {
+  return Math.round(spec.width * spec.height * spec.fps * 0.1);
+}
+
+/** Encoder options per format. Every segment starts with a key frame, so segments concatenate. */
+export function encoderArgs(spec: SegmentSpec): string[] {
+  switch (spec.format) {
+    case 'mp4':
+      // ultrafast: ~160 fps at 640x360 in single-thread wasm (medium manages ~36). Constrained
+      // Baseline, which every player decodes. CRF 20: visually clean for rendered scenes.
+      return ['-c:v', 'libx264', '-preset', 'ultrafast', '-crf', '20', '-pix_fmt', 'yuv420p', '-f', 'mp4'];
+    case 'webm':
+      // VP8 (libvpx-vp9 crashes in this core). realtime + cpu-used 8 is the fast setting; one thread,
+      // since libvpx threads are erratic on 2 cores; CRF 10 capped by the target bitrate.
+      return [
+        '-c:v', 'libvpx', '-deadline', 'realtime', '-cpu-used', '8', '-threads', '1', '-auto-alt-ref', '0',
+        '-crf', '10', '-b:v', String(vp8Bitrate(spec)), '-pix_fmt', 'yuv420p', '-f', 'webm',
+      ];
+    case 'mpg':
+      // MPEG-1 (the paper's format) in an MPEG program stream; fixed quantiser 3, GOP of 15 frames.
+      return ['-c:v', 'mpeg1video', '-q:v', '3', '-g', '15', '-pix_fmt', 'yuv420p', '-f', 'mpeg'];
+    case 'gif':
+      return ['-f', 'gif'];
+  }
+}
+
+/** Encodes one raw chunk to one segment. For GIF `palette` is the file written by `paletteArgs`. */
+export function segmentArgs(spec: SegmentSpec, rawFile: string, outFile: string, palette?: string): string[] {
+  if (spec.format === 'gif') {
+    if (!palette) throw new Error('GIF segments need the palette file');
+    // One fixed palette for the whole recording, so segments join without colour jumps. Bayer
+    // dithering: several times faster than the default error diffusion and stable between frames.
+    return [
+      ...rawInput(spec, rawFile), '-i', palette,
+      '-lavfi', '[0:v][1:v]paletteuse=dither=bayer:bayer_scale=3', ...encoderArgs(spec), outFile,
+    ];
+  }
+  return [...rawInput(spec, rawFile), ...encoderArgs(spec), outFile];
+}
+
+/** GIF palette from a raw file of sample frames spread over the recording. */
+export function paletteArgs(spec: SegmentSpec, sampleFile: string, outFile: string): string[] {
+  return [...rawInput(spec, sampleFile), '-vf', 'palettegen=max_colors=256:stats_mode=full', '-frames:v', '1', '-update', '1', outFile];
+}
+
+/** The concat demuxer's list file. Names are our own (seg00000.mp4 ...), never user data. */
+export function concatList(segmentFiles: readonly string[]): string {
+  return segmentFiles.map((f) => `file '${f}'\n`).join('');
+}
+
+/** Joins the segments without re-encoding. */
+export function concatArgs(spec: SegmentSpec, listFile: string, outFile: string): string[] {
+  const muxer: Record<FfmpegVideoFormat, string[]> = {
+    // faststart: moov before mdat, so the file plays while it downloads / streams.
+    mp4: ['-movflags', '+faststart', '-f', 'mp4'],
+    webm: ['-f', 'webm'],
+    mpg: ['-f', 'mpeg'],
+    // loop 0 = loop forever, as teaching pages expect.
+    gif: ['-loop', '0', '-f', 'gif'],
+  };
+  return ['-f', 'concat', '-safe', '0', '-i', listFile, '-c', 'copy', ...muxer[spec.format], outFile];
+}
+
+/**
+ * Frames per raw chunk: as many as fit in `budgetBytes` (at least 1). With the default 96 MiB that is
+ * 104 frames at 640x360, 26 at 1280x720 and 11 at 1920x1080; at most two chunks are alive at once
+ * (one rendering on the main thread, one being encoded), whatever the recording's length.
+ */
+export function framesPerChunk(width: number, height: number, budgetBytes = 96 * 1024 * 1024): number {
+  return Math.max(1, Math.floor(budgetBytes / (width * height * 4)));
+}
+
+/** Sample frames for the GIF palette: up to `max`, evenly spread, first and last included. */
+export function paletteSampleFrames(frameCount: number, max = 12): number[] {
+  const n = Math.min(frameCount, max);
+  if (n === 1) return [0];
+  const out: number[] = [];
+  for (let i = 0; i < n; i++) out.push(Math.round((i * (frameCount - 1)) / (n - 1)));
+  return out;
+}
+
+export function segmentSpec(options: RecordOptions, width: number, height: number): SegmentSpec {
+  if (options.format === 'png') throw new Error('png is not an ffmpeg segment format');
+  return { format: options.format, width, height, fps: options.fps };
+}

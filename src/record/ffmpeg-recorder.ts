@@ -1,0 +1,334 @@
+// The ffmpeg.wasm recorder: the path that always works, for every format.
+//
+// - Self-hosted, single-thread core (no cross-origin isolation needed, so it also runs inside embedded
+//   widgets); coreURL/wasmURL come from Vite `?url` imports, so @ffmpeg/ffmpeg never falls back to its
+//   CDN default. This module is imported dynamically on the first recording, so neither the library
+//   nor the 32 MB core is fetched before that.
+// - Streaming with bounded memory: frames are rendered into raw RGBA chunks; each chunk is written to
+//   ffmpeg's in-memory FS, encoded to a segment and deleted while the main thread renders the next
+//   chunk (encoding runs in ffmpeg.wasm's worker, so the two overlap); segments are joined with
+//   `-c copy` at the end (see ffmpeg-args.ts).
+// - Any failure or cancel terminates the ffmpeg instance (a wasm trap leaves it unusable, and
+//   terminating is the only way to stop a running exec and free its memory); the next recording loads
+//   a fresh one.
+import type { FFmpeg } from '@ffmpeg/ffmpeg';
+import coreURL from '@ffmpeg/core?url';
+import wasmURL from '@ffmpeg/core/wasm?url';
+import {
+  SEGMENT_EXTENSION,
+  concatArgs,
+  concatList,
+  framesPerChunk,
+  paletteArgs,
+  paletteSampleFrames,
+  segmentArgs,
+  type SegmentSpec,
+} from './ffmpeg-args.ts';
+import { guarded, ProgressMeter, throwIfAborted, Yielder } from './async.ts';
+import { validateRecordRequest } from './plan.ts';
+import { verifyRecording } from './probe.ts';
+import {
+  RECORD_MIME,
+  RecordError,
+  type FrameSource,
+  type Recorder,
+  type RecordOptions,
+  type RecordProgressListener,
+} from './types.ts';
+
+export interface FfmpegRecorderOptions {
+  /** Bytes of raw RGBA per chunk (default 96 MiB; see framesPerChunk). */
+  chunkBytes?: number;
+  /** Terminate the idle ffmpeg worker after this long, to give its memory back (default 60 s). */
+  idleMs?: number;
+}
+
+const LOAD_TIMEOUT_MS = 120_000;
+/** Generous: a hang, not slowness, is what the guard is for. */
+const execTimeoutMs = (frames: number) => 60_000 + frames * 2_000;
+
+/** ffmpeg prints "Aborted()" after every run (its exit path); that line is not an error. */
+const NOISE = /^(Aborted\(\)|\s*$)/;
+
+class FfmpegSession {
+  readonly log: string[] = [];
+  /** Frames ffmpeg reports as encoded in the running exec ("frame=  18 fps=..." lines). */
+  execFrames = 0;
+
+  private constructor(readonly ff: FFmpeg) {
+    ff.on('log', ({ message }) => {
+      const m = /^frame=\s*(\d+)/.exec(message);
+      if (m) this.execFrames = Number(m[1]);
+      if (NOISE.test(message)) return;
+      this.log.push(message);
+      if (this.log.length > 40) this.log.shift();
+    });
+  }
+
+  static async load(signal?: AbortSignal): Promise<FfmpegSession> {
+    let ff: FFmpeg | undefined;
+    try {
+      const { FFmpeg } = await import('@ffmpeg/ffmpeg');
+      ff = new FFmpeg();
+      await guarded(ff.load({ coreURL, wasmURL }), 'loading', LOAD_TIMEOUT_MS, signal);
+      return new FfmpegSession(ff);
+    } catch (e) {
+      ff?.terminate();
+      if (e instanceof RecordError) throw e;
+      throw new RecordError('load-failed', `Could not load the video encoder (ffmpeg.wasm): ${describe(e)}`, { cause: e });
+    }
+  }
+
+  /** Runs one ffmpeg command; RecordError on a non-zero exit, with ffmpeg's own last error lines. */
+  async exec(args: string[], what: string, frames: number, signal?: AbortSignal): Promise<void> {
+    this.log.length = 0;
+    this.execFrames = 0;
+    // -stats_period: frame counts for the progress bar every 0.1 s instead of every 0.5 s.
+    const rc = await guarded(this.ff.exec(['-hide_banner', '-stats_period', '0.1', ...args]), what, execTimeoutMs(frames), signal);
+    if (rc !== 0) {
+      const tail = this.log.filter((l) => !l.startsWith('frame=')).slice(-3).join(' / ');
+      if (/cannot allocate memory|out of memory|OOM/i.test(tail)) {
+        throw new RecordError('out-of-memory', `The video encoder ran out of memory while ${what}`);
+      }
+      throw new RecordError('encoder-failed', `The video encoder failed while ${what} (ffmpeg exit code ${rc}): ${tail}`);
+    }
+  }
+
+  async write(path: string, data: Uint8Array | string, what: string, signal?: AbortSignal): Promise<void> {
+    await guarded(this.ff.writeFile(path, data), what, 60_000, signal);
+  }
+
+  async read(path: string, signal?: AbortSignal): Promise<Uint8Array> {
+    const data = await guarded(this.ff.readFile(path), 'reading the result', 60_000, signal);
+    if (typeof data === 'string') throw new RecordError('encoder-failed', 'ffmpeg returned text instead of the video file');
+    return data;
+  }
+
+  async remove(paths: readonly string[]): Promise<void> {
+    for (const p of paths) await this.ff.deleteFile(p);
+  }
+
+  terminate(): void {
+    this.ff.terminate();
+  }
+}
+
+function describe(e: unknown): string {
+  if (e instanceof Error) return e.message;
+  return String(e);
+}
+
+/** Maps whatever the worker threw (strings, DOMException, RuntimeError text) to a RecordError. */
+function asRecordError(e: unknown, what: string): RecordError {
+  if (e instanceof RecordError) return e;
+  const text = describe(e);
+  if (/allocation failed|out of memory|Cannot enlarge memory|OOM|Maximum call stack/i.test(text)) {
+    return new RecordError('out-of-memory', `The video encoder ran out of memory while ${what}`, { cause: e });
+  }
+  if (/memory access out of bounds|unreachable|RuntimeError/i.test(text)) {
+    return new RecordError('encoder-failed', `The video encoder crashed while ${what}: ${text}`, { cause: e });
+  }
+  return new RecordError('encoder-failed', `The video encoder failed while ${what}: ${text}`, { cause: e });
+}
+
+export class FfmpegRecorder implements Recorder {
+  private session: FfmpegSession | null = null;
+  private idleTimer: ReturnType<typeof setTimeout> | undefined;
+  /** One recording at a time per instance: ffmpeg.wasm runs one command at a time. */
+  private queue: Promise<unknown> = Promise.resolve();
+  private readonly chunkBytes: number | undefined;
+  private readonly idleMs: number;
+
+  constructor(options: FfmpegRecorderOptions = {}) {
+    this.chunkBytes = options.chunkBytes;
+    this.idleMs = options.idleMs ?? 60_000;
+  }
+
+  record(options: RecordOptions, source: FrameSource, onProgress: RecordProgressListener, signal?: AbortSignal): Promise<Blob> {
+    const run = this.queue.then(() => this.recordNow(options, source, onProgress, signal));
+    this.queue = run.catch(() => undefined);
+    return run;
+  }
+
+  /** Terminates the ffmpeg worker now (frees its memory); the next recording loads it again. */
+  dispose(): void {
+    clearTimeout(this.idleTimer);
+    this.session?.terminate();
+    this.session = null;
+  }
+
+  private async recordNow(options: RecordOptions, source: FrameSource, onProgress: RecordProgressListener, signal?: AbortSignal): Promise<Blob> {
+    const { width, height, frameCount } = source;
+    validateRecordRequest(options, width, height, frameCount);
+    if (options.format === 'webm' && options.webmCodec === 'vp9') {
+      throw new RecordError('unsupported', 'VP9 is only available through WebCodecs in this browser; choose VP8 for WebM');
+    }
+    throwIfAborted(signal);
+    clearTimeout(this.idleTimer);
+    const session = this.session ?? (this.session = await FfmpegSession.load(signal));
+    const files = new Set<string>();
+    let stage = 'starting';
+    try {
+      const blob =
+        options.format === 'png'
+          ? await this.snapshot(session, source, onProgress, files, signal, (s) => (stage = s))
+          : await this.video(session, { format: options.format, width, height, fps: options.fps }, source, onProgress, files, signal, (s) => (stage = s));
+      await session.remove([...files]);
+      this.idleTimer = setTimeout(() => this.dispose(), this.idleMs);
+      return blob;
+    } catch (e) {
+      // The instance may be mid-exec, trapped or holding big files: kill it rather than clean it.
+      this.dispose();
+      throw asRecordError(e, stage);
+    }
+  }
+
+  private async video(
+    session: FfmpegSession,
+    spec: SegmentSpec,
+    source: FrameSource,
+    onProgress: RecordProgressListener,
+    files: Set<string>,
+    signal: AbortSignal | undefined,
+    setStage: (s: string) => void,
+  ): Promise<Blob> {
+    const { width, height, frameCount } = source;
+    const frameBytes = width * height * 4;
+    const perChunk = framesPerChunk(width, height, this.chunkBytes);
+    const meter = new ProgressMeter(frameCount, onProgress);
+    const yielder = new Yielder();
+    const ext = SEGMENT_EXTENSION[spec.format];
+    meter.report(0);
+
+    const renderInto = async (buf: Uint8Array, slot: number, k: number) => {
+      setStage(`rendering frame ${k}`);
+      try {
+        await source.renderFrame(k, buf.subarray(slot * frameBytes, (slot + 1) * frameBytes));
+      } catch (e) {
+        throw new RecordError('source-failed', `Rendering frame ${k} failed: ${describe(e)}`, { cause: e });
+      }
+      throwIfAborted(signal);
+      await yielder.maybeYield();
+      throwIfAborted(signal);
+    };
+
+    let palette: string | undefined;
+    if (spec.format === 'gif') {
+      // One palette for the whole GIF from frames spread over it (palettegen must see all its input in
+      // one run, and the whole recording is not kept).
+      const samples = paletteSampleFrames(frameCount);
+      const buf = new Uint8Array(samples.length * frameBytes);
+      for (let i = 0; i < samples.length; i++) await renderInto(buf, i, samples[i]);
+      setStage('building the GIF palette');
+      files.add('palette-src.rgba');
+      await session.write('palette-src.rgba', buf, 'building the GIF palette', signal);
+      files.add('palette.png');
+      await session.exec(paletteArgs(spec, 'palette-src.rgba', 'palette.png'), 'building the GIF palette', samples.length, signal);
+      await session.remove(['palette-src.rgba']);
+      files.delete('palette-src.rgba');
+      palette = 'palette.png';
+    }
+
+    const segments: string[] = [];
+    let encodedFrames = 0;
+    let encoding: Promise<void> = Promise.resolve();
+    // Set when the encoder fails while the main thread renders, so rendering stops at the next frame.
+    let encodeError: unknown = null;
+
+    const encodeChunk = async (chunk: Uint8Array, frames: number, index: number) => {
+      const raw = `chunk${index}.rgba`;
+      const seg = `seg${String(index).padStart(5, '0')}.${ext}`;
+      const what = `encoding frames ${encodedFrames}-${encodedFrames + frames - 1}`;
+      files.add(raw);
+      // writeFile transfers (detaches) `chunk`: it is never touched again after this call.
+      await session.write(raw, chunk, what, signal);
+      files.add(seg);
+      const base = encodedFrames;
+      const poll = setInterval(() => meter.report(base + Math.min(frames, session.execFrames)), 100);
+      try {
+        await session.exec(segmentArgs(spec, raw, seg, palette), what, frames, signal);
+      } finally {
+        clearInterval(poll);
+      }
+      await session.remove([raw]);
+      files.delete(raw);
+      encodedFrames += frames;
+      meter.report(encodedFrames);
+    };
+
+    for (let first = 0, index = 0; first < frameCount; first += perChunk, index++) {
+      const frames = Math.min(perChunk, frameCount - first);
+      // A fresh buffer per chunk: the previous one now belongs to the ffmpeg worker.
+      const chunk = new Uint8Array(frames * frameBytes);
+      for (let i = 0; i < frames; i++) {
+        if (encodeError) throw encodeError;
+        await renderInto(chunk, i, first + i);
+        meter.renderedUpTo(first + i + 1);
+      }
+      setStage(`waiting for the encoder`);
+      await encoding;
+      encoding = encodeChunk(chunk, frames, index);
+      encoding.catch((e: unknown) => {
+        encodeError = e;
+      });
+      segments.push(`seg${String(index).padStart(5, '0')}.${ext}`);
+    }
+    await encoding;
+
+    let output: string;
+    if (segments.length === 1) {
+      output = segments[0];
+    } else {
+      setStage('joining the segments');
+      files.add('segments.txt');
+      await session.write('segments.txt', concatList(segments), 'joining the segments', signal);
+      output = `recording.${ext}`;
+      files.add(output);
+      await session.exec(concatArgs(spec, 'segments.txt', output), 'joining the segments', frameCount, signal);
+      // Free the segments before reading the result, to keep the peak low.
+      await session.remove(segments);
+      for (const s of segments) files.delete(s);
+    }
+    setStage('reading the result');
+    const bytes = await session.read(output, signal);
+    verifyRecording(spec.format, bytes, width, height, frameCount);
+    meter.report(frameCount);
+    return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: RECORD_MIME[spec.format] });
+  }
+
+  private async snapshot(
+    session: FfmpegSession,
+    source: FrameSource,
+    onProgress: RecordProgressListener,
+    files: Set<string>,
+    signal: AbortSignal | undefined,
+    setStage: (s: string) => void,
+  ): Promise<Blob> {
+    const { width, height } = source;
+    const meter = new ProgressMeter(1, onProgress);
+    meter.report(0);
+    const buf = new Uint8Array(width * height * 4);
+    setStage('rendering the snapshot');
+    try {
+      await source.renderFrame(0, buf);
+    } catch (e) {
+      throw new RecordError('source-failed', `Rendering the snapshot failed: ${describe(e)}`, { cause: e });
+    }
+    throwIfAborted(signal);
+    setStage('encoding the PNG');
+    files.add('frame.rgba');
+    await session.write('frame.rgba', buf, 'encoding the PNG', signal);
+    files.add('frame.png');
+    await session.exec(
+      ['-f', 'rawvideo', '-pix_fmt', 'rgba', '-s', `${width}x${height}`, '-i', 'frame.rgba', '-frames:v', '1', '-c:v', 'png', '-f', 'image2', '-update', '1', 'frame.png'],
+      'encoding the PNG',
+      1,
+      signal,
+    );
+    const bytes = await session.read('frame.png', signal);
+    verifyRecording('png', bytes, width, height, 1);
+    meter.renderedUpTo(1);
+    meter.report(1);
+    return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: RECORD_MIME.png });
+  }
+}
