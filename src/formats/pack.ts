@@ -60,6 +60,17 @@ export interface PackOptions {
   frameStride?: number;
 }
 
+/**
+ * Named precision levels a Share dialog can offer when a range does not fit. Measured on CMU 60_01
+ * (62 channels, 120 Hz) at LINK_BUDGET_CHARS: full 3.8 s, half-rate 5.8 s, compact 13.2 s.
+ * Reduced-rate links play back with the player's usual interpolation between the kept frames.
+ */
+export const LINK_PRECISIONS: ReadonlyArray<{ id: 'full' | 'half-rate' | 'compact'; label: string; options: Readonly<PackOptions> }> = [
+  { id: 'full', label: 'full precision (0.01 degree, 0.1 mm, every frame)', options: {} },
+  { id: 'half-rate', label: 'half frame rate (every 2nd frame)', options: { frameStride: 2 } },
+  { id: 'compact', label: 'compact (0.05 degree, 0.5 mm, every 4th frame)', options: { rotationStepDeg: 0.05, translationStepMm: 0.5, frameStride: 4 } },
+];
+
 export type PackErrorCode =
   /** Not base64url text at all. */
   | 'not-a-link'
