@@ -14,8 +14,12 @@
 // once per skeleton+motion pair), then written to the Float32 pose: no allocation per frame.
 
 import type { AmcData } from '../formats/types.ts';
-import { matrixToQuat, mul3, mul3T, quatToMatrix, rotateLeft, setIdentity, slerp } from './rotation.ts';
+import * as rotation from './rotation.ts';
 import type { Pose, Skeleton, Units } from './types.ts';
+
+// Local copies: when a toolchain emits CommonJS (tsx does for Node scripts), each call through an
+// imported binding is a property-getter call, which is measurable in this per-bone loop.
+const { matrixToQuat, mul3, mul3T, quatToMatrix, rotateLeft, setIdentity, slerp } = rotation;
 
 const INCH_IN_METRES = 0.0254;
 

@@ -1,0 +1,112 @@
+// `sinew pose SKEL.asf MOTION.amc`: joint trajectories from an ASF/AMC pair, in the reference-vector
+// JSON format of tests/fixtures/fk/README.md (or CSV), using the same parsers and FK as the app.
+
+import { readFile } from 'node:fs/promises';
+import { parseAmc, parseAsf } from '../../formats/index.ts';
+import { buildSkeleton, computePose, createPose, type Units } from '../../kinematics/index.ts';
+import { UsageError, parseArgs, type CliCommand } from '../command.ts';
+import { csvField, formatFloat32 } from '../output.ts';
+
+const usage = `usage: sinew pose SKELETON.asf MOTION.amc [--frames 0,10,-1 | --every K | --all]
+                  [--units file|meters|inches] [--csv] [--frame-rate HZ]
+
+Prints the end point of every bone (and the root position) for the chosen frames.
+  --frames LIST   comma-separated 0-based frame indices; negative ones count from the end (-1 = last)
+  --every K       every K-th frame, starting with the first
+  --all           every frame (the default)
+  --units U       file (ASF length units), meters (default; file x (1/length) x 0.0254) or inches
+  --csv           CSV instead of JSON: index,frame,root_x,root_y,root_z,<bone>_x,... one row per frame
+Output JSON: { asf, amc, units, num_frames, joints, frames: [ { index, frame, positions } ] }
+(the format of the FK reference vectors). Errors go to stderr; exit 1 for bad files, 2 for bad usage.
+`;
+
+const UNIT_NAMES: Record<string, Units> = { file: 'file', meters: 'meters', metres: 'meters', m: 'meters', inches: 'inches', in: 'inches' };
+
+/** Frame indices to print, resolved against the clip length. */
+export function selectFrames(options: Map<string, string>, frameCount: number): number[] {
+  const chosen = ['frames', 'every', 'all'].filter((k) => options.has(k));
+  if (chosen.length > 1) throw new UsageError(`use only one of --frames, --every and --all (got ${chosen.map((k) => `--${k}`).join(', ')})`);
+  const list = options.get('frames');
+  if (list !== undefined) {
+    return list.split(',').map((item) => {
+      const t = item.trim();
+      if (!/^-?\d+$/.test(t)) throw new UsageError(`--frames: '${t}' is not an integer frame index`);
+      const i = Number(t);
+      const index = i < 0 ? frameCount + i : i;
+      if (index < 0 || index >= frameCount) {
+        throw new UsageError(`--frames: index ${i} is outside the clip (${frameCount} frames: 0..${frameCount - 1} or -${frameCount}..-1)`);
+      }
+      return index;
+    });
+  }
+  const every = options.get('every');
+  let step = 1;
+  if (every !== undefined) {
+    if (!/^\d+$/.test(every) || Number(every) < 1) throw new UsageError(`--every: '${every}' is not a positive integer`);
+    step = Number(every);
+  }
+  const out: number[] = [];
+  for (let i = 0; i < frameCount; i += step) out.push(i);
+  return out;
+}
+
+export const command: CliCommand = {
+  name: 'pose',
+  summary: 'joint positions of an ASF/AMC clip as JSON (reference-vector format) or CSV',
+  usage,
+  async run(args, io) {
+    const { positional, options } = parseArgs(args, ['frames', 'every', 'units', 'frame-rate'], ['all', 'csv']);
+    if (positional.length !== 2) throw new UsageError(`expected SKELETON.asf and MOTION.amc, got ${positional.length} file argument(s)`);
+    const [asfPath, amcPath] = positional as [string, string];
+    const unitName = options.get('units') ?? 'meters';
+    const units = UNIT_NAMES[unitName];
+    if (!units) throw new UsageError(`--units: '${unitName}' is not one of file, meters, inches`);
+    let frameRate: number | undefined;
+    const rate = options.get('frame-rate');
+    if (rate !== undefined) {
+      frameRate = Number(rate);
+      if (!(frameRate > 0 && frameRate < Infinity)) throw new UsageError(`--frame-rate: '${rate}' is not a positive number`);
+    }
+
+    const [asfText, amcText] = await Promise.all([readFile(asfPath, 'utf8'), readFile(amcPath, 'utf8')]);
+    const asf = parseAsf(asfText, asfPath);
+    const motion = parseAmc(amcText, asf, amcPath, frameRate ? { frameRate } : {});
+    for (const w of [...asf.warnings, ...motion.warnings]) io.err(`warning: ${w.file}, line ${w.line}: ${w.message}\n`);
+    const frames = selectFrames(options, motion.frameCount);
+
+    const skeleton = buildSkeleton(asf);
+    const pose = createPose(skeleton, units);
+    const names = skeleton.names;
+    const n = skeleton.boneCount;
+    const chunks: string[] = [];
+    if (options.has('csv')) {
+      const header = ['index', 'frame'];
+      for (const name of names) header.push(`${name}_x`, `${name}_y`, `${name}_z`);
+      chunks.push(header.map(csvField).join(',') + '\n');
+      for (const index of frames) {
+        computePose(skeleton, motion, index, pose);
+        const row = [String(index), String(motion.frameNumbers[index])];
+        for (let k = 0; k < 3 * n; k++) row.push(formatFloat32(pose.ends[k]!));
+        chunks.push(row.join(',') + '\n');
+      }
+    } else {
+      const jsonNames = names.map((s) => JSON.stringify(s));
+      chunks.push(
+        `{"asf":${JSON.stringify(asfPath)},"amc":${JSON.stringify(amcPath)},"units":${JSON.stringify(units)},` +
+          `"num_frames":${motion.frameCount},"joints":[${jsonNames.join(',')}],"frames":[`,
+      );
+      frames.forEach((index, k) => {
+        computePose(skeleton, motion, index, pose);
+        const e = pose.ends;
+        const parts: string[] = [];
+        for (let i = 0; i < n; i++) {
+          parts.push(`${jsonNames[i]}:[${formatFloat32(e[3 * i]!)},${formatFloat32(e[3 * i + 1]!)},${formatFloat32(e[3 * i + 2]!)}]`);
+        }
+        chunks.push(`${k === 0 ? '' : ','}\n{"index":${index},"frame":${motion.frameNumbers[index]},"positions":{${parts.join(',')}}}`);
+      });
+      chunks.push('\n]}\n');
+    }
+    io.out(chunks.join(''));
+    return 0;
+  },
+};
