@@ -9,7 +9,7 @@
 // An ASF is a few kilobytes, so this parser tokenizes line by line; the AMC scanner is the hot path.
 
 import { ParseError, type ParseErrorCode } from './errors.ts';
-import { SCAN_OK, SCAN_OVERFLOW, scanEnd, scanNumber, scanStatus } from './scan.ts';
+import { SCAN_OK, SCAN_OVERFLOW, scanNumber, scanned } from './scan.ts';
 import type { AsfBone, AsfData, AsfRoot, AsfUnits, AxisOrder, Dof, ParseWarning, Vec3 } from './types.ts';
 
 const AXIS_ORDERS: readonly AxisOrder[] = ['XYZ', 'XZY', 'YXZ', 'YZX', 'ZXY', 'ZYX'];
@@ -152,8 +152,8 @@ class Cursor {
       }
     }
     const v = scanNumber(t, 0);
-    if (scanStatus !== SCAN_OK || scanEnd !== t.length) {
-      if (scanStatus === SCAN_OVERFLOW) this.fail('bad-number', `${what}: '${t}' is too large for a number`, at);
+    if (scanned.status !== SCAN_OK || scanned.end !== t.length) {
+      if (scanned.status === SCAN_OVERFLOW) this.fail('bad-number', `${what}: '${t}' is too large for a number`, at);
       const looksNumeric = /^[-+]?[0-9.]/.test(t);
       this.fail(
         looksNumeric ? 'bad-number' : 'expected-number',

@@ -76,8 +76,11 @@ export const command: CliCommand = {
 
     const skeleton = buildSkeleton(asf);
     const pose = createPose(skeleton, units);
-    const names = skeleton.names;
-    const n = skeleton.boneCount;
+    // Joints in ASF order, as the reference vectors list them (the skeleton reorders bones only when
+    // a file lists a child before its parent).
+    const names = ['root', ...asf.bones.map((b) => b.name)];
+    const slot = names.map((name) => skeleton.indexOf(name));
+    const n = names.length;
     const chunks: string[] = [];
     if (options.has('csv')) {
       const header = ['index', 'frame'];
@@ -86,7 +89,7 @@ export const command: CliCommand = {
       for (const index of frames) {
         computePose(skeleton, motion, index, pose);
         const row = [String(index), String(motion.frameNumbers[index])];
-        for (let k = 0; k < 3 * n; k++) row.push(formatFloat32(pose.ends[k]!));
+        for (const i of slot) row.push(formatFloat32(pose.ends[3 * i]!), formatFloat32(pose.ends[3 * i + 1]!), formatFloat32(pose.ends[3 * i + 2]!));
         chunks.push(row.join(',') + '\n');
       }
     } else {
@@ -99,8 +102,9 @@ export const command: CliCommand = {
         computePose(skeleton, motion, index, pose);
         const e = pose.ends;
         const parts: string[] = [];
-        for (let i = 0; i < n; i++) {
-          parts.push(`${jsonNames[i]}:[${formatFloat32(e[3 * i]!)},${formatFloat32(e[3 * i + 1]!)},${formatFloat32(e[3 * i + 2]!)}]`);
+        for (let j = 0; j < n; j++) {
+          const i = slot[j]!;
+          parts.push(`${jsonNames[j]}:[${formatFloat32(e[3 * i]!)},${formatFloat32(e[3 * i + 1]!)},${formatFloat32(e[3 * i + 2]!)}]`);
         }
         chunks.push(`${k === 0 ? '' : ','}\n{"index":${index},"frame":${motion.frameNumbers[index]},"positions":{${parts.join(',')}}}`);
       });
