@@ -93,7 +93,7 @@ export function concatArgs(spec: SegmentSpec, listFile: string, outFile: string)
 
 /**
  * Frames per raw chunk: as many as fit in `budgetBytes` (at least 1). With the default 96 MiB that is
- * 104 frames at 640x360, 26 at 1280x720 and 11 at 1920x1080; at most two chunks are alive at once
+ * 109 frames at 640x360, 27 at 1280x720 and 12 at 1920x1080; at most two chunks are alive at once
  * (one rendering on the main thread, one being encoded), whatever the recording's length.
  */
 export function framesPerChunk(width: number, height: number, budgetBytes = 96 * 1024 * 1024): number {

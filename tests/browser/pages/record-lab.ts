@@ -322,8 +322,6 @@ const lab = {
   probe: async (id: number, format: RecordFormat) => probeRecording(format, await bytesOf(id)),
   decode,
   comparePng,
-  /** True once nothing of ffmpeg was loaded yet (lazy loading check). */
-  resources: () => performance.getEntriesByType('resource').map((e) => e.name),
   forget: (id: number) => blobs.delete(id),
   dispose: () => recorder.dispose(),
 };
