@@ -154,6 +154,7 @@ class Cursor {
     const v = scanNumber(t, 0);
     if (scanned.status !== SCAN_OK || scanned.end !== t.length) {
       if (scanned.status === SCAN_OVERFLOW) this.fail('bad-number', `${what}: '${t}' is too large for a number`, at);
+      if (/^[-+]?(nan|inf(inity)?)$/i.test(t)) this.fail('bad-number', `${what} is '${t}', not a finite number`, at);
       const looksNumeric = /^[-+]?[0-9.]/.test(t);
       this.fail(
         looksNumeric ? 'bad-number' : 'expected-number',
@@ -225,7 +226,7 @@ export function parseAsf(text: string, fileName = 'skeleton.asf'): AsfData {
         documentation = parseDocumentation(cur, at[0]);
         break;
       case ':root':
-        root = parseRoot(cur, units);
+        root = parseRoot(cur, units, at);
         break;
       case ':bonedata':
         bones = parseBonedata(cur, units);
@@ -333,13 +334,12 @@ function angleScale(units: AsfUnits | undefined): number {
   return units && units.angle === 'rad' ? 1 : DEG;
 }
 
-function parseRoot(cur: Cursor, units: AsfUnits | undefined): AsfRoot {
+function parseRoot(cur: Cursor, units: AsfUnits | undefined, headerAt: [number, number]): AsfRoot {
   const k = angleScale(units);
   let order: Dof[] | undefined;
   let axis: AxisOrder = 'XYZ';
   let position: Vec3 = [0, 0, 0];
   let orientation: Vec3 = [0, 0, 0];
-  const headerAt = cur.here();
   while (cur.line && !isSection(cur.peek())) {
     const at = cur.here();
     cur.field = 0;
@@ -617,7 +617,7 @@ function linkHierarchy(file: string, bones: AsfBone[], entries: HierarchyEntry[]
       if (state[j] === 1) {
         const cycle = path.slice(path.indexOf(j)).map((k) => bones[k]!.name);
         throw new ParseError(file, parentLine.get(bones[j]!.name) ?? sectionLine, 1, 'hierarchy-cycle',
-          `the hierarchy has a cycle: ${[...cycle, cycle[0]].join(' -> ')} (not connected to the root)`);
+          `the hierarchy has a cycle not connected to the root (child -> parent): ${[...cycle, cycle[0]].join(' -> ')}`);
       }
       state[j] = 1;
       path.push(j);
