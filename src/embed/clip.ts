@@ -1,0 +1,148 @@
+// Turning what a caller hands to `load()` into a parsed, FK-ready clip, or a typed error.
+// Sources may be file text, a File/Blob, or a URL. Nothing here touches the scene, so a failed load
+// leaves whatever is playing untouched.
+
+import { isParseError, parseAmc, parseAsf } from '../formats';
+import type { AmcData, AsfData } from '../formats/types';
+import { buildSkeleton } from '../kinematics';
+import type { Skeleton } from '../kinematics/types';
+
+/** File text with a name (for messages), a File/Blob, or a URL (string without a line break, or URL). */
+export type SourceInput = string | URL | Blob | { name?: string; text: string };
+
+export interface ClipInput {
+  asf: SourceInput;
+  amc: SourceInput;
+  /** Motion frame rate in Hz. Acclaim files do not store it; CMU captured at 120 Hz. */
+  frameRate?: number;
+}
+
+export type SinewErrorType = 'parse' | 'mismatch' | 'fetch' | 'input';
+
+/** The `detail` of the player's `error` event. */
+export interface SinewErrorDetail {
+  type: SinewErrorType;
+  /** Human-readable, already names the file and line when there is one. Plain text (never HTML). */
+  message: string;
+  /** File name ('' when not about a file). */
+  file: string;
+  /** 1-based line, 0 when not known. */
+  line: number;
+  column: number;
+  /** ParseError code, or a code of this module ('http-status', 'network', 'bad-input'). */
+  code: string;
+}
+
+export class SinewLoadError extends Error {
+  override readonly name = 'SinewLoadError';
+  constructor(readonly detail: SinewErrorDetail) {
+    super(detail.message);
+  }
+}
+
+export interface LoadedClip {
+  asf: AsfData;
+  amc: AmcData;
+  skeleton: Skeleton;
+  asfFile: string;
+  amcFile: string;
+  /** The sources' text, kept so a later motion can reuse this skeleton (drop an .amc alone). */
+  asfText: string;
+}
+
+export const DEFAULT_FRAME_RATE = 120;
+
+interface NamedText {
+  name: string;
+  text: string;
+}
+
+/** Text sources are told apart from URLs by content: ASF/AMC text always spans several lines. */
+function isInlineText(s: string): boolean {
+  return /[\r\n]/.test(s);
+}
+
+function baseName(path: string): string {
+  const clean = path.split(/[?#]/)[0];
+  const name = clean.slice(clean.lastIndexOf('/') + 1);
+  try {
+    return decodeURIComponent(name);
+  } catch {
+    return name;
+  }
+}
+
+export async function readSource(source: SourceInput, fallbackName: string, signal?: AbortSignal): Promise<NamedText> {
+  if (typeof source === 'string' && isInlineText(source)) return { name: fallbackName, text: source };
+  if (typeof source === 'string' || source instanceof URL) {
+    const url = new URL(String(source), document.baseURI);
+    let response: Response;
+    try {
+      response = await fetch(url, { signal });
+    } catch (error) {
+      if ((error as Error)?.name === 'AbortError') throw error;
+      throw loadError('fetch', 'network', baseName(url.pathname), `Could not fetch ${url.href}: ${(error as Error)?.message ?? error}`);
+    }
+    if (!response.ok) {
+      throw loadError('fetch', 'http-status', baseName(url.pathname), `Could not fetch ${url.href}: HTTP ${response.status} ${response.statusText}`.trim());
+    }
+    return { name: baseName(url.pathname) || fallbackName, text: await response.text() };
+  }
+  if (typeof Blob !== 'undefined' && source instanceof Blob) {
+    const name = (source as File).name || fallbackName;
+    return { name, text: await source.text() };
+  }
+  if (source && typeof source === 'object' && typeof (source as { text?: unknown }).text === 'string') {
+    const s = source as { name?: string; text: string };
+    return { name: s.name || fallbackName, text: s.text };
+  }
+  throw loadError('input', 'bad-input', '', `Not a file, URL or text: ${Object.prototype.toString.call(source)}`);
+}
+
+function loadError(type: SinewErrorType, code: string, file: string, message: string, line = 0, column = 0): SinewLoadError {
+  return new SinewLoadError({ type, code, file, message, line, column });
+}
+
+/** Convert anything thrown while loading into the error event's detail. */
+export function toErrorDetail(error: unknown, fallbackFile = ''): SinewErrorDetail {
+  if (error instanceof SinewLoadError) return error.detail;
+  if (isParseError(error)) {
+    return {
+      type: error.code === 'unknown-bone' ? 'mismatch' : 'parse',
+      message: error.message,
+      file: error.file,
+      line: error.line,
+      column: error.column,
+      code: error.code,
+    };
+  }
+  const message = error instanceof Error ? error.message : String(error);
+  return { type: 'input', message: fallbackFile ? `${fallbackFile}: ${message}` : message, file: fallbackFile, line: 0, column: 0, code: 'bad-input' };
+}
+
+/** Parse a skeleton text. Throws ParseError. */
+export function parseSkeleton(asf: NamedText): { asf: AsfData; skeleton: Skeleton } {
+  const data = parseAsf(asf.text, asf.name);
+  return { asf: data, skeleton: buildSkeleton(data) };
+}
+
+/** Fetch/read both sources, parse them, build the skeleton. Throws SinewLoadError or ParseError. */
+export async function loadClip(input: ClipInput, signal?: AbortSignal): Promise<LoadedClip> {
+  if (!input || typeof input !== 'object' || input.asf == null || input.amc == null) {
+    throw loadError('input', 'bad-input', '', 'load() needs both a skeleton (asf) and a motion (amc)');
+  }
+  const [asfSource, amcSource] = await Promise.all([
+    readSource(input.asf, 'skeleton.asf', signal),
+    readSource(input.amc, 'motion.amc', signal),
+  ]);
+  const { asf, skeleton } = parseSkeleton(asfSource);
+  const frameRate = input.frameRate ?? DEFAULT_FRAME_RATE;
+  if (!(frameRate > 0) || !Number.isFinite(frameRate)) {
+    throw loadError('input', 'bad-input', amcSource.name, `Frame rate must be a positive number of Hz, got ${frameRate}`);
+  }
+  const amc = parseAmc(amcSource.text, asf, amcSource.name, { frameRate });
+  if (amc.frameCount < 1) {
+    throw loadError('parse', 'missing-frames', amcSource.name, `${amcSource.name}: the motion has no frames`);
+  }
+  return { asf, amc, skeleton, asfFile: asfSource.name, amcFile: amcSource.name, asfText: asfSource.text };
+}

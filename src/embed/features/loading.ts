@@ -1,0 +1,136 @@
+// Loading feature: load() / addition of figures, the `asf` + `amc` + `frame-rate` attributes, and
+// the `load` and `error` events.
+//
+// A load parses everything before touching the scene: if any file is bad, the `error` event fires,
+// the promise rejects, and whatever was playing keeps playing.
+
+import { figureColor } from '../../render';
+import { DEFAULT_FRAME_RATE, loadClip, toErrorDetail, type ClipInput, type SinewErrorDetail } from '../clip';
+import { PlayerFigure, type FigureInfo } from '../figures';
+import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
+
+export interface LoadOptions {
+  /** Keep the figures already loaded and add these beside them (default: replace them). */
+  add?: boolean;
+  /** Frame rate (Hz) for motions that do not say otherwise; default the `frame-rate` attribute or 120. */
+  frameRate?: number;
+}
+
+export interface LoadEventDetail {
+  /** Every figure now loaded. */
+  figures: FigureInfo[];
+  /** The figures this load added. */
+  added: FigureInfo[];
+}
+
+export interface LoadingApi {
+  load(input: ClipInput | ClipInput[], options?: LoadOptions): Promise<FigureInfo[]>;
+  readonly figures: FigureInfo[];
+  removeFigure(index: number): void;
+  clear(): void;
+}
+
+export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
+  abstract class Loading extends Base implements LoadingApi {
+    static override get observedAttributes(): string[] {
+      return [...super.observedAttributes, 'asf', 'amc', 'frame-rate'];
+    }
+
+    /** Increments per replacing load: an older replacing load that finishes late is dropped. */
+    private replaceGeneration = 0;
+    private attributeLoadQueued = false;
+
+    get figures(): FigureInfo[] {
+      return this.playerFigures.map((f) => f.info);
+    }
+
+    /**
+     * Load one skeleton+motion pair or several (side by side). Each part may be file text, a
+     * File/Blob or a URL. Resolves with the figures now loaded; rejects (and fires `error`) on a bad
+     * file, leaving the current figures as they were.
+     */
+    async load(input: ClipInput | ClipInput[], options: LoadOptions = {}): Promise<FigureInfo[]> {
+      const inputs = Array.isArray(input) ? input : [input];
+      const add = options.add === true;
+      const generation = add ? this.replaceGeneration : ++this.replaceGeneration;
+      const frameRate = options.frameRate ?? this.attributeFrameRate();
+      let clips;
+      try {
+        if (inputs.length === 0) throw new Error('load() was given no clips');
+        clips = await Promise.all(inputs.map((i) => loadClip({ frameRate, ...i })));
+      } catch (error) {
+        const detail = toErrorDetail(error);
+        this.dispatchEvent(new CustomEvent<SinewErrorDetail>('error', { detail, bubbles: true, composed: true }));
+        throw error;
+      }
+      if (generation !== this.replaceGeneration) {
+        throw new DOMException('A newer load() replaced this one', 'AbortError');
+      }
+      const kept = add ? this.playerFigures : [];
+      const used = new Set(kept.map((f) => f.color));
+      let colorIndex = 0;
+      const nextColor = () => {
+        // First palette colour no kept figure uses (then cycle).
+        for (let k = 0; k < 64; k++) {
+          const c = figureColor(colorIndex++);
+          if (!used.has(c) || k >= 6) {
+            used.add(c);
+            return c;
+          }
+        }
+        return figureColor(0);
+      };
+      const created = clips.map((clip, i) => new PlayerFigure(clip, nextColor(), kept.length + i));
+      this.setFigures([...kept, ...created]);
+      this.clipsLoaded(!add);
+      const detail: LoadEventDetail = { figures: this.figures, added: created.map((f) => f.info) };
+      this.dispatchEvent(new CustomEvent<LoadEventDetail>('load', { detail, bubbles: true, composed: true }));
+      return detail.figures;
+    }
+
+    removeFigure(index: number): void {
+      const list = this.playerFigures;
+      if (index < 0 || index >= list.length) return;
+      this.setFigures(list.filter((_, i) => i !== index));
+      this.clipsLoaded(false);
+    }
+
+    clear(): void {
+      this.replaceGeneration++;
+      this.setFigures([]);
+      this.clipsLoaded(true);
+    }
+
+    override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+      super.attributeChangedCallback(name, old, value);
+      if ((name === 'asf' || name === 'amc') && old !== value) this.queueAttributeLoad();
+    }
+
+    override connectedCallback(): void {
+      super.connectedCallback();
+      if (this.getAttribute('asf') && this.getAttribute('amc') && this.playerFigures.length === 0) {
+        this.queueAttributeLoad();
+      }
+    }
+
+    /** Both attributes usually change together: load once, after the current task. */
+    private queueAttributeLoad(): void {
+      if (this.attributeLoadQueued) return;
+      this.attributeLoadQueued = true;
+      queueMicrotask(() => {
+        this.attributeLoadQueued = false;
+        const asf = this.getAttribute('asf');
+        const amc = this.getAttribute('amc');
+        if (!asf || !amc || !this.isConnected) return;
+        // The error event already reports failures; attribute loads have no caller to reject to.
+        this.load({ asf, amc }).catch(() => {});
+      });
+    }
+
+    private attributeFrameRate(): number {
+      const v = Number(this.getAttribute('frame-rate'));
+      return v > 0 && Number.isFinite(v) ? v : DEFAULT_FRAME_RATE;
+    }
+  }
+  return Loading;
+}

@@ -1,0 +1,75 @@
+// View-mode feature: which layers draw the figures ('markers', 'skeleton', and whatever other modules
+// register through src/render/layers.ts). Attribute `view-mode`; event `viewmodechange`.
+// A mode that is not registered (yet) shows the skeleton until its module registers it.
+
+import { getViewMode, listViewModes, onViewModesChanged, type ViewMode } from '../../render';
+import type { PlayerFigure } from '../figures';
+import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
+
+export const DEFAULT_VIEW_MODE = 'skeleton';
+
+export interface ViewApi {
+  viewMode: string;
+  /** Registered modes, in display order. */
+  readonly viewModes: ViewMode[];
+}
+
+export function ViewFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
+  abstract class View extends Base implements ViewApi {
+    static override get observedAttributes(): string[] {
+      return [...super.observedAttributes, 'view-mode'];
+    }
+
+    private unsubscribeModes: (() => void) | null = null;
+
+    get viewMode(): string {
+      return this.getAttribute('view-mode') || DEFAULT_VIEW_MODE;
+    }
+
+    set viewMode(id: string) {
+      this.setAttribute('view-mode', id);
+    }
+
+    get viewModes(): ViewMode[] {
+      return listViewModes();
+    }
+
+    override connectedCallback(): void {
+      super.connectedCallback();
+      this.unsubscribeModes = onViewModesChanged(() => {
+        this.applyViewMode();
+        this.dispatchEvent(new Event('viewmodeschange', { bubbles: true, composed: true }));
+      });
+    }
+
+    override disconnectedCallback(): void {
+      super.disconnectedCallback();
+      this.unsubscribeModes?.();
+      this.unsubscribeModes = null;
+    }
+
+    override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+      super.attributeChangedCallback(name, old, value);
+      if (name === 'view-mode' && old !== value) {
+        this.applyViewMode();
+        this.dispatchEvent(new Event('viewmodechange', { bubbles: true, composed: true }));
+      }
+    }
+
+    protected override figureViewCreated(figure: PlayerFigure): void {
+      super.figureViewCreated(figure);
+      figure.view?.setLayers(this.activeLayers());
+    }
+
+    private activeLayers(): readonly string[] {
+      return (getViewMode(this.viewMode) ?? getViewMode(DEFAULT_VIEW_MODE))?.layers ?? [];
+    }
+
+    private applyViewMode(): void {
+      const layers = this.activeLayers();
+      for (const f of this.playerFigures) f.view?.setLayers(layers);
+      this.requestRender();
+    }
+  }
+  return View;
+}

@@ -1,0 +1,45 @@
+// <sinew-player>: a self-contained motion-capture player (shadow DOM, its own styles, a lazily
+// created WebGL renderer). Built from feature mixins, each owning its attributes, properties and
+// events (see ./features/*.ts and README "Embedding"):
+//
+//   loading   load({asf, amc} | [...], {add}), figures, removeFigure(i), clear();
+//             attributes asf, amc, frame-rate; events load, error
+//   playback  play(), pause(), togglePlay(), seek(s), stepFrame(n), currentTime, duration,
+//             frameCount, frameRate, currentFrame, paused, playbackRate, loop;
+//             attributes autoplay, loop, playback-rate; events play, pause, timeupdate, ended,
+//             ratechange, loopchange
+//   view      viewMode, viewModes; attribute view-mode; events viewmodechange, viewmodeschange
+//   camera    cameraPreset, setCameraPreset(p), rotateView(az, el), cameraOrbit;
+//             attribute camera-preset; event camerachange
+//   controls  attribute controls (transport bar and toolbars inside the element)
+//   keyboard  handleKey(event) (and the element's own keydown when focused)
+//   capture   renderFrameAt(s, w, h, rgba), capturePixels(), projectJoint(figure, bone)
+
+import '../render'; // registers the built-in view modes
+import { CameraFeature } from './features/camera';
+import { CaptureFeature } from './features/capture';
+import { ControlsFeature } from './features/controls';
+import { KeyboardFeature } from './features/keyboard';
+import { LoadingFeature } from './features/loading';
+import { PlaybackFeature } from './features/playback';
+import { ViewFeature } from './features/view';
+import { SinewPlayerBase } from './player-base';
+
+export class SinewPlayer extends CaptureFeature(
+  KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))))),
+) {}
+
+export const TAG_NAME = 'sinew-player';
+
+if (!customElements.get(TAG_NAME)) customElements.define(TAG_NAME, SinewPlayer);
+
+declare global {
+  interface HTMLElementTagNameMap {
+    'sinew-player': SinewPlayer;
+  }
+}
+
+export type { ClipInput, SourceInput, SinewErrorDetail } from './clip';
+export type { FigureInfo } from './figures';
+export type { LoadOptions, LoadEventDetail } from './features/loading';
+export type { CapturedPixels } from './features/capture';
