@@ -320,7 +320,8 @@ interface OutElement {
   name: string;
   source: string;
   path: OutPoint[];
-  joints?: OutPoint[];
+  joint?: OutPoint;
+  xHint?: OutPoint;
   axisRef?: [OutPoint, OutPoint];
   volume_cm3: number;
   volumeSrc: string;
@@ -360,8 +361,8 @@ function tendons(pathLength: number, params: MuscleParams, shape: ShapeChoice, m
   };
 }
 
-/** Picks, of the bone's joints, the one whose direction from the first attachment is furthest from the belly axis. */
-function pickJoints(path: OutPoint[]): OutPoint[] {
+/** Of the bone's joints, the one whose direction from the first attachment is furthest from the belly axis. */
+function pickJoint(path: OutPoint[]): OutPoint {
   const candidates = jointsOf(path[0]);
   const p0 = restWorld(path[0]);
   const z = sub(restWorld(path[path.length - 1]), p0);
@@ -370,7 +371,12 @@ function pickJoints(path: OutPoint[]): OutPoint[] {
     const n = len(r) * len(z);
     return n > 0 ? len(cross(z, r)) / n : 0;
   };
-  return candidates.slice().sort((a, b) => sinAngle(b) - sinAngle(a));
+  return candidates.slice().sort((a, b) => sinAngle(b) - sinAngle(a))[0];
+}
+
+/** A point 5 cm anterior of the first attachment on its own body: its direction is the bone's anterior axis. */
+function anteriorHint(p: OutPoint): OutPoint {
+  return { body: p.body, segment: p.segment, at: r3([p.at[0] + 0.05, p.at[1], p.at[2]]), src: `5 cm anterior (+X) of the first attachment in ${p.body}` };
 }
 
 function fusiformElement(name: string, model: string, muscle: string, points: PathPoint[], params: MuscleParams, shape: ShapeChoice, toOut: (p: PathPoint) => OutPoint, volume?: { cm3: number; src: string }): OutElement {
@@ -382,7 +388,8 @@ function fusiformElement(name: string, model: string, muscle: string, points: Pa
     name,
     source: `${model} ${muscle}`,
     path,
-    joints: pickJoints(path),
+    joint: pickJoint(path),
+    xHint: anteriorHint(path[0]),
     volume_cm3: vol.cm3,
     volumeSrc: vol.src,
     ratio: shape.ratio,
@@ -470,7 +477,9 @@ fusiformMuscle(
     const part = partOf(n);
     counters[part] = (counters[part] ?? 0) + 1;
     const el = fusiformElement(`deltoid_${part}_${counters[part]}`, 'das4', n, need(das4Points, n, 'das4'), need(das4Params, n, 'das4 params'), shape, das4Point);
-    delete el.joints; // multi-belly frames come from the neighbours, not from a joint
+    // multi-belly frames come from the neighbours, not from a joint
+    delete el.joint;
+    delete el.xHint;
     return el;
   });
   muscles.push({ name: 'deltoid', region: 'upper', model: 'multiBelly', shape: `ratio a/b ${shape.ratio}; ${shape.distalTendonShare} of the tendon at the insertion: ${shape.why}`, elements });
@@ -565,7 +574,8 @@ function hv(muscle: string, share = 1, note = ''): { cm3: number; src: string } 
       gaitPoint,
       hv('gluteus maximus', weights[i] / total, `, x ${(weights[i] / total).toFixed(4)} = this part's share of F_max x l_opt over glut_max1..3 (gait2392_muscle_params.tsv)`),
     );
-    delete el.joints;
+    delete el.joint;
+    delete el.xHint;
     return el;
   });
   muscles.push({ name: 'gluteus_maximus', region: 'lower', model: 'multiBelly', shape: `ratio a/b ${shape.ratio}; ${shape.distalTendonShare} of the tendon at the insertion: ${shape.why}`, elements });
@@ -613,7 +623,7 @@ const catalogue = {
     tendons: `Drawn free tendons = tendon slack length, capped at ${MAX_TENDON_SHARE_OF_PATH} x the default-pose path length (slack lengths include aponeuroses along the belly), split between the ends by each muscle's shape choice.`,
     conditionalPoints: 'gait2392 ConditionalPathPoints are kept active in every pose (they sit where the path wraps, so the path never jumps); MovingPathPoints stay at their default-pose location.',
     das4: `DAS4 points turned to OpenSim axes (x = -z, y = y, z = x); thorax, clavicle and scapula points through DAS4's default pose into arm26 base, offset ${r3(DAS4_TO_BASE).join(' ')} m so the glenohumeral centres agree.`,
-    joints: 'Fusiform x axis = z x (first attachment -> joint of its bone); `joints` lists the bone\'s joints best-conditioned first (largest angle to the belly axis in the default pose); the evaluator blends to the second when the first is nearly parallel to the axis.',
+    joints: 'Fusiform x axis = z x (first attachment -> joint of its bone); `joint` is, of the bone\'s joints, the one at the largest angle to the belly axis in the default pose. Where that direction runs nearly along the belly (a muscle lying along its bone, e.g. brachialis), the evaluator blends to z x (the bone\'s anterior axis), given by `xHint` (5 cm anterior of the first attachment).',
     restLength: 'restLength_m = polyline length through the path points in the source model\'s default pose (arm26 for the upper limb, gait2392 for the lower limb).',
   },
   sources: {
