@@ -82,7 +82,9 @@ export type RecordErrorCode =
   /** FrameSource.renderFrame threw. */
   | 'source-failed'
   /** The ffmpeg.wasm core could not be loaded. */
-  | 'load-failed';
+  | 'load-failed'
+  /** A recording is already running on this player. */
+  | 'busy';
 
 /** Every failure of Recorder.record is one of these; `message` can be shown to the user as is. */
 export class RecordError extends Error {

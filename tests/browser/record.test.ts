@@ -168,6 +168,110 @@ describe('recording (synthetic scene)', () => {
     expect(gif60.error!.message).toMatch(/GIF/);
   });
 
+});
+
+describe('player.record() (RecordFeature on a stand-in element)', () => {
+  type After = {
+    frameLog: string[];
+    progressEvents: number;
+    lastProgress: { done: number; total: number; phase: string } | null;
+    viewMode: string;
+    cameraPreset: string | null;
+    cameraOrbit: unknown;
+    attributeAfter: boolean;
+    whileRecording: { attribute: boolean; recording: boolean };
+  };
+  const after = () => lab.page.evaluate(() => window.recordLab.afterRecording()) as Promise<After>;
+  const playerRecord = (o: Parameters<RecordLabApi['playerRecord']>[0]) => lab.page.evaluate((q) => window.recordLab.playerRecord(q), o);
+
+  it('records the range with the requested view and camera, fires progress, then restores the view', async () => {
+    await lab.page.evaluate(() => window.recordLab.setPlayer({ viewMode: 'skeleton', cameraPreset: null, cameraOrbit: { azimuth: 0.3 } }));
+    const r = await playerRecord({ from: 1, to: 2, fps: 25, width: 640, height: 360, format: 'mp4', view: 'muscles', camera: 'side' });
+    expect(r.ok).toBe(true);
+    if (!r.ok) return;
+    expect(await probe(r.id, 'mp4')).toMatchObject({ width: 640, height: 360, frameCount: 25, fps: 25 });
+    expectFrameExact(await decode(r.id, 'mp4'), 25, 25, 1);
+    const a = await after();
+    expect(a.frameLog).toEqual(['muscles/side']);
+    expect(a.whileRecording).toEqual({ attribute: true, recording: true });
+    expect(a.lastProgress).toEqual({ phase: 'record', done: 25, total: 25 });
+    expect(a.progressEvents).toBeGreaterThan(2);
+    expect(a).toMatchObject({ viewMode: 'skeleton', cameraOrbit: { azimuth: 0.3 }, attributeAfter: false });
+  });
+
+  it('snapshots the current frame as PNG by default time', async () => {
+    const r = await playerRecord({ format: 'png', width: 640, height: 360 });
+    expect(r.ok).toBe(true);
+    if (!r.ok) return;
+    const cmp = await lab.page.evaluate(([id]) => window.recordLab.comparePng(id, 640, 360, 1), [r.id] as const);
+    expect(cmp).toEqual({ width: 640, height: 360, maxDiff: 0, stamp: 1000 });
+  });
+
+  it('rounds odd sizes to even for video, refuses ranges outside the clip and a second recording', async () => {
+    const odd = await playerRecord({ from: 0, to: 0.5, fps: 30, width: 333, height: 187, format: 'webm' });
+    expect(odd.ok).toBe(true);
+    if (odd.ok) expect(await probe(odd.id, 'webm')).toMatchObject({ width: 332, height: 186, frameCount: 15 });
+    const outside = await playerRecord({ from: 5, to: 7, format: 'mp4' });
+    expect(outside).toMatchObject({ ok: false, error: { code: 'bad-options' } });
+    if (!outside.ok) expect(outside.error.message).toMatch(/outside the clip \(0-6\.000 s\)/);
+    expect(await lab.page.evaluate(() => window.recordLab.concurrentRecord())).toEqual({ second: 'busy', firstResult: 'video/mp4' });
+  });
+
+  it('cancel restores the element and leaves no blob', async () => {
+    await lab.page.evaluate(() => window.recordLab.setPlayer({ viewMode: 'markers', cameraPreset: 'front' }));
+    const r = await playerRecord({ from: 0, to: 6, fps: 30, width: 640, height: 360, format: 'mp4', view: 'muscles', camera: 'top', cancelAtRendered: 20 });
+    expect(r).toMatchObject({ ok: false, error: { code: 'cancelled' } });
+    expect(await after()).toMatchObject({ viewMode: 'markers', cameraPreset: 'front', attributeAfter: false });
+    expect(await lab.page.evaluate(() => window.recordLab.playerState())).toEqual({ viewMode: 'markers', cameraPreset: 'front', recording: false });
+  });
+});
+
+describe('Record dialog', () => {
+  const dialog = () => lab.page.locator('dialog.record-dialog');
+
+  it('records the loop range as a GIF under the expected file name', async () => {
+    await lab.page.evaluate(() => window.recordLab.setPlayer({ viewMode: 'skeleton', cameraPreset: null }));
+    await lab.page.evaluate(() => window.recordLab.openDialog());
+    await expect.poll(() => dialog().isVisible()).toBe(true);
+    await dialog().locator('select[name=format]').selectOption('gif');
+    // GIF cannot play at 60 fps in browsers: the choice is disabled.
+    expect(await dialog().locator('select[name=fps] option[value="60"]').isDisabled()).toBe(true);
+    await dialog().locator('select[name=fps]').selectOption('25');
+    await dialog().locator('select[name=size]').selectOption('640x360');
+    await dialog().locator('select[name=view]').selectOption('muscles');
+    await dialog().locator('input[name=range][value=loop]').check();
+    expect(await dialog().locator('p.status').first().textContent()).toBe('25 frames, 1.00 s → 60_01-muscles-360p25.gif');
+    await dialog().locator('button.primary').click();
+    await expect.poll(() => dialog().locator('p[role=status]').textContent(), { timeout: 60_000 }).toMatch(/^Saved 60_01-muscles-360p25\.gif \(\d+ KB\)$/);
+    const saved = await lab.page.evaluate(() => window.recordLab.saved());
+    expect(saved).toHaveLength(1);
+    expect(saved[0]).toMatchObject({ name: '60_01-muscles-360p25.gif', type: 'image/gif' });
+    expect(await probe(saved[0].id, 'gif')).toMatchObject({ width: 640, height: 360, frameCount: 25 });
+    expectFrameExact(await decode(saved[0].id, 'gif'), 25, 25, 1);
+  });
+
+  it('Cancel stops a running recording, saves nothing, and the next one works', async () => {
+    await dialog().locator('select[name=format]').selectOption('mp4');
+    await dialog().locator('input[name=range][value=whole]').check();
+    await dialog().locator('button.primary').click();
+    await expect.poll(() => dialog().locator('p[role=status]').textContent()).toMatch(/rendered/);
+    // While it runs the settings are locked and the button is Cancel.
+    expect(await dialog().locator('select[name=format]').isDisabled()).toBe(true);
+    await dialog().getByRole('button', { name: 'Cancel' }).click();
+    await expect.poll(() => dialog().locator('p[role=status]').textContent()).toBe('Cancelled — nothing was saved');
+    expect(await lab.page.evaluate(() => window.recordLab.saved())).toHaveLength(1);
+    await dialog().locator('input[name=range][value=custom]').check();
+    await dialog().locator('input[name=from]').fill('0.5');
+    await dialog().locator('input[name=to]').fill('1');
+    await dialog().locator('button.primary').click();
+    await expect.poll(() => dialog().locator('p[role=status]').textContent(), { timeout: 60_000 }).toMatch(/^Saved 60_01-muscles-360p25\.mp4/);
+    const saved = await lab.page.evaluate(() => window.recordLab.saved());
+    expect(saved).toHaveLength(2);
+    expect(await probe(saved[1].id, 'mp4')).toMatchObject({ frameCount: 13 });
+  });
+});
+
+describe('page', () => {
   it('left no page errors', () => {
     expect(lab.errors).toEqual([]);
   });

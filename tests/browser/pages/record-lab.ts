@@ -34,6 +34,8 @@ import {
   type RecordOptions,
   type RecordProgress,
 } from '../../../src/record/index.ts';
+import { RecordFeature, type PlayerRecordOptions } from '../../../src/embed/record-feature.ts';
+import { openRecordDialog } from '../../../src/ui/record-dialog.ts';
 
 /** Bits of the time stamp: clip milliseconds, 16 bits = up to 65.5 s. */
 const STAMP_BITS = 16;
@@ -317,8 +319,174 @@ async function comparePng(id: number, width: number, height: number, t: number) 
   return { width: bitmap.width, height: bitmap.height, maxDiff, stamp: readStamp(png, bitmap.width, bitmap.height) };
 }
 
+// ------------------------------------------------------------------------------ element + dialog
+
+/**
+ * A stand-in for <sinew-player> with exactly the RecordingHost surface (renderFrameAt, view mode,
+ * camera), drawing the synthetic scene, with RecordFeature mixed in as the real element does. It
+ * logs the view mode and camera preset in force at every rendered frame.
+ */
+class LabPlayerBase extends HTMLElement {
+  duration = 6;
+  currentTime = 1;
+  cameraPreset: string | null = null;
+  cameraOrbit: unknown = { azimuth: 0.3 };
+  readonly viewModes = [
+    { id: 'markers', label: 'Markers' },
+    { id: 'skeleton', label: 'Skeleton' },
+    { id: 'muscles', label: 'Muscles' },
+  ];
+  readonly frameLog: string[] = [];
+  get viewMode(): string {
+    return this.getAttribute('view-mode') ?? 'skeleton';
+  }
+  set viewMode(id: string) {
+    this.setAttribute('view-mode', id);
+  }
+  setCameraPreset(preset: string): void {
+    this.cameraPreset = preset;
+    this.cameraOrbit = { preset };
+  }
+  renderFrameAt(seconds: number, width: number, height: number, target: Uint8Array): void {
+    this.frameLog.push(`${this.viewMode}/${this.cameraPreset ?? 'orbit'}`);
+    sceneFor(width, height).renderAt(seconds, target);
+  }
+}
+class LabPlayer extends RecordFeature(LabPlayerBase) {}
+customElements.define('lab-player', LabPlayer);
+const player = new LabPlayer();
+player.style.cssText = 'display:block;width:320px;height:180px';
+document.body.append(player);
+const saved: Array<{ name: string; id: number; type: string }> = [];
+const progressEvents: Array<{ done: number; total: number; phase: string }> = [];
+player.addEventListener('progress', (e) => {
+  const d = (e as unknown as CustomEvent<RecordProgress>).detail;
+  progressEvents.push({ done: d.done, total: d.total, phase: d.phase });
+});
+
+async function playerRecord(options: PlayerRecordOptions & { cancelAtRendered?: number }) {
+  progressEvents.length = 0;
+  player.frameLog.length = 0;
+  const controller = new AbortController();
+  const onProgress = (e: Event) => {
+    if (options.cancelAtRendered !== undefined && (e as CustomEvent<RecordProgress>).detail.rendered >= options.cancelAtRendered) controller.abort();
+  };
+  player.addEventListener('progress', onProgress);
+  const whileRecording = { attribute: false, recording: false };
+  const probeState = () => {
+    whileRecording.attribute = player.hasAttribute('recording');
+    whileRecording.recording = player.recording;
+  };
+  player.addEventListener('progress', probeState, { once: true });
+  try {
+    const blob = await player.record({ ...options, signal: controller.signal });
+    const id = nextId++;
+    blobs.set(id, blob);
+    return { ok: true as const, id, type: blob.type };
+  } catch (e) {
+    const err = e as { name?: string; code?: string; message?: string };
+    return { ok: false as const, error: { name: String(err.name), code: err.code, message: String(err.message) } };
+  } finally {
+    player.removeEventListener('progress', onProgress);
+    Object.assign(afterRecording, {
+      frameLog: [...new Set(player.frameLog)],
+      progressEvents: progressEvents.length,
+      lastProgress: progressEvents.at(-1) ?? null,
+      viewMode: player.viewMode,
+      cameraPreset: player.cameraPreset,
+      cameraOrbit: player.cameraOrbit,
+      attributeAfter: player.hasAttribute('recording'),
+      whileRecording,
+    });
+  }
+}
+const afterRecording: Record<string, unknown> = {};
+
+/** A second record() while one runs must be refused, not interleaved. */
+async function concurrentRecord() {
+  const first = player.record({ format: 'mp4', fps: 30, width: 320, height: 180, from: 0, to: 0.5 });
+  const second = await player.record({ format: 'mp4', fps: 30, width: 320, height: 180, from: 0, to: 0.5 }).then(
+    () => 'resolved',
+    (e: { code?: string }) => String(e.code),
+  );
+  const firstResult = await first.then((b) => b.type, (e: { code?: string }) => `rejected ${String(e.code)}`);
+  return { second, firstResult };
+}
+
+function openDialog() {
+  return openRecordDialog(player, {
+    clipName: () => '60_01',
+    loopRange: () => ({ from: 1, to: 2 }),
+    save: (blob, name) => {
+      const id = nextId++;
+      blobs.set(id, blob);
+      saved.push({ name, id, type: blob.type });
+    },
+  });
+}
+
+// ------------------------------------------------------------------------------------------ bench
+
+/** Frames rendered and read back per second (render-only), after a short warm-up. */
+async function benchRender(width: number, height: number, frames: number): Promise<number> {
+  const scene = sceneFor(width, height);
+  const out = new Uint8Array(width * height * 4);
+  for (let k = 0; k < 5; k++) scene.renderAt(k / 30, out);
+  const t0 = performance.now();
+  for (let k = 0; k < frames; k++) scene.renderAt(k / 30, out);
+  return frames / ((performance.now() - t0) / 1000);
+}
+
+/** Loads ffmpeg.wasm (and compiles the core) outside the timed part. */
+async function warmUpFfmpeg(width: number, height: number): Promise<void> {
+  const r = await record({ format: 'mp4', fps: 30, width, height, seconds: 0.2, encoder: 'ffmpeg' });
+  if (!r.ok) throw new Error(`warm-up recording failed: ${r.error?.message}`);
+  blobs.delete(r.id!);
+}
+
+/**
+ * Encode-only: the recorder (forced to ffmpeg.wasm, H.264) fed `frames` frames copied from a ring of
+ * 30 pre-rendered ones, so rendering costs nothing but a copy.
+ */
+async function benchEncode(width: number, height: number, frames: number): Promise<number> {
+  await warmUpFfmpeg(width, height);
+  const frameBytes = width * height * 4;
+  const ringSize = Math.min(30, frames);
+  const ring = new Uint8Array(ringSize * frameBytes);
+  const scene = sceneFor(width, height);
+  for (let i = 0; i < ringSize; i++) scene.renderAt(i / 30, ring.subarray(i * frameBytes, (i + 1) * frameBytes));
+  const source: FrameSource = {
+    width,
+    height,
+    frameCount: frames,
+    renderFrame: (k, target) => target.set(ring.subarray((k % ringSize) * frameBytes, ((k % ringSize) + 1) * frameBytes)),
+  };
+  const t0 = performance.now();
+  await recorder.record({ format: 'mp4', fps: 30, encoder: 'ffmpeg' }, source, () => {});
+  return frames / ((performance.now() - t0) / 1000);
+}
+
+/** Whole export: render + read back + encode, as a user's recording runs. */
+async function benchExport(width: number, height: number, frames: number, encoder: 'ffmpeg' | 'webcodecs'): Promise<number> {
+  if (encoder === 'ffmpeg') await warmUpFfmpeg(width, height);
+  const r = await record({ format: 'mp4', fps: 30, width, height, seconds: frames / 30, encoder });
+  if (!r.ok) throw new Error(`export failed: ${r.error?.message}`);
+  blobs.delete(r.id!);
+  return frames / (r.ms / 1000);
+}
+
 const lab = {
   record,
+  playerRecord,
+  concurrentRecord,
+  afterRecording: () => afterRecording,
+  playerState: () => ({ viewMode: player.viewMode, cameraPreset: player.cameraPreset, recording: player.recording }),
+  setPlayer: (state: { viewMode?: string; cameraPreset?: string | null; cameraOrbit?: unknown }) => Object.assign(player, state),
+  openDialog: () => void openDialog(),
+  saved: () => saved,
+  benchRender,
+  benchEncode,
+  benchExport,
   probe: async (id: number, format: RecordFormat) => probeRecording(format, await bytesOf(id)),
   decode,
   comparePng,
