@@ -22,7 +22,9 @@ export interface AmcOptions {
 // every use of an imported binding becomes a property getter call, which dominated the profile.
 const { scanNumber, scanned, isBlank } = scanModule;
 const { SCAN_OK, SCAN_NONE, SCAN_MALFORMED, SCAN_OVERFLOW } = scanModule;
-const CH_TAB = 9, CH_LF = 10, CH_CR = 13, CH_SPACE = 32, CH_HASH = 35, CH_0 = 48, CH_9 = 57, CH_COLON = 58;
+const CH_TAB = 9, CH_LF = 10, CH_CR = 13, CH_SPACE = 32, CH_HASH = 35, CH_MINUS = 45, CH_DOT = 46;
+const CH_0 = 48, CH_9 = 57, CH_COLON = 58;
+const POW10 = [1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
 
 const DEG = Math.PI / 180;
 const FLOAT32_MAX = 3.4028234663852886e38;
@@ -295,20 +297,52 @@ export function parseAmc(text: string, asf: AsfData, fileName = 'motion.amc', op
             lineEnd(text, pos),
           );
         }
-        const v = scanNumber(text, pos);
-        if (scanned.status !== SCAN_OK) {
-          throw new ScanFailure(numberError(fileName, line, lineStart, text, pos, scanned.status, entryNames[e]!, k), true, lineEnd(text, pos));
+        // Fast path for what mocap files write: [-]digits[.digits], at most 15 digits, no exponent.
+        // The digits form an exact integer and one division by an exact power of ten rounds
+        // correctly. Anything else (exponents, long mantissas, junk) goes to scanNumber.
+        let p = pos;
+        let d = c;
+        const negative = d === CH_MINUS;
+        if (negative) d = text.charCodeAt(++p);
+        let mantissa = 0;
+        let digits = 0;
+        let fraction = 0;
+        while (d >= CH_0 && d <= CH_9) {
+          mantissa = mantissa * 10 + (d - CH_0);
+          digits++;
+          d = text.charCodeAt(++p);
+        }
+        if (d === CH_DOT) {
+          d = text.charCodeAt(++p);
+          while (d >= CH_0 && d <= CH_9) {
+            mantissa = mantissa * 10 + (d - CH_0);
+            digits++;
+            fraction++;
+            d = text.charCodeAt(++p);
+          }
+        }
+        let v: number;
+        // charCodeAt past the end is NaN, hence the d !== d test for "end of text".
+        if (digits > 0 && digits <= 15 && (d === CH_SPACE || d === CH_TAB || d === CH_CR || d === CH_LF || d === CH_HASH || d !== d)) {
+          v = fraction === 0 ? mantissa : mantissa / POW10[fraction]!;
+          if (negative) v = -v;
+        } else {
+          v = scanNumber(text, pos);
+          if (scanned.status !== SCAN_OK) {
+            throw new ScanFailure(numberError(fileName, line, lineStart, text, pos, scanned.status, entryNames[e]!, k), true, lineEnd(text, pos));
+          }
+          p = scanned.end;
         }
         const scaled = v * channelScale[base + k]!;
         if (scaled > FLOAT32_MAX || scaled < -FLOAT32_MAX) {
           throw new ScanFailure(
-            fail(fileName, line, lineStart, pos, 'bad-number', `value ${k + 1} of bone '${entryNames[e]}' (${text.slice(pos, scanned.end)}) is too large for motion data`),
+            fail(fileName, line, lineStart, pos, 'bad-number', `value ${k + 1} of bone '${entryNames[e]}' (${text.slice(pos, p)}) is too large for motion data`),
             false,
             lineEnd(text, pos),
           );
         }
         data[row + base + k] = scaled;
-        pos = scanned.end;
+        pos = p;
       }
       while (pos < n) {
         c = text.charCodeAt(pos);

@@ -181,6 +181,32 @@ describe('number scanner', () => {
     );
   });
 
+  it('the AMC scanner stores exactly Math.fround(Number(text)) for every value it reads', () => {
+    // :RADIANS, so no unit conversion: stored value = the literal rounded once to float32.
+    const literal = fc.oneof(
+      fc.double({ min: -1e6, max: 1e6, noNaN: true }).map((x) => String(x)),
+      fc.double({ min: -1000, max: 1000, noNaN: true }).chain((x) => fc.integer({ min: 1, max: 17 }).map((p) => x.toPrecision(p))),
+      fc.double({ min: -1e30, max: 1e30, noNaN: true }).map((x) => x.toExponential(5)),
+      fc.tuple(fc.constantFrom('', '-'), fc.stringMatching(/^[0-9]{1,18}$/), fc.stringMatching(/^[0-9]{0,18}$/)).map(([a, b, c]) => `${a}${b}.${c}`),
+    );
+    const channels = asf.root.order.length + asf.bones.reduce((k, b) => k + b.dof.length, 0);
+    fc.assert(
+      fc.property(fc.array(literal, { minLength: channels, maxLength: channels }), (values) => {
+        let k = 0;
+        const frameLines = [`root ${values.slice(0, 6).join(' ')}`];
+        k = 6;
+        for (const b of asf.bones) {
+          if (b.dof.length === 0) continue;
+          frameLines.push(`${b.name} ${values.slice(k, k + b.dof.length).join('\t')}`);
+          k += b.dof.length;
+        }
+        const m = parseAmc(`:RADIANS\n1\n${frameLines.join('\r\n')}`, asf);
+        values.forEach((v, i) => expect(Object.is(m.data[i], Math.fround(Number(v))) || (m.data[i] === 0 && Number(v) === 0), v).toBe(true));
+      }),
+      { numRuns: 300, seed: 4 },
+    );
+  });
+
   it('rejects non-numbers and non-finite text', () => {
     for (const s of ['NaN', 'Infinity', '-Infinity', 'inf', '1e999', '1.2.3', '--1', '+', '-', '.', 'e5', '1e', '1e+', '0x10', '1_0', '12abc']) {
       expect(scan(s), s).toBeUndefined();
