@@ -1,0 +1,74 @@
+// Messages between the muscle client (main thread) and the muscle worker, and the worker's message
+// handler as a plain function, so the exact code the worker runs can also be driven from a
+// MessageChannel in Node tests.
+//
+// Buffers travel as transferables and come back (ping-pong): the main thread sends a frame set
+// (world positions in, positions / normals / metrics out), the worker fills it and transfers it back.
+// Nothing is copied and nothing is allocated per frame but the message envelope itself.
+import { createMuscleEvaluator, type MuscleEvaluator } from '../muscles/evaluate.ts';
+import type { MuscleSystem } from '../muscles/types.ts';
+
+export interface MuscleInitMessage {
+  type: 'init';
+  system: MuscleSystem;
+}
+
+/** One frame set: `world` is the input (3 floats per landmark), the rest are outputs. */
+export interface MuscleFrameSet {
+  world: Float32Array;
+  positions: Float32Array;
+  normals: Float32Array;
+  metrics: Float32Array;
+}
+
+export interface MuscleFrameMessage extends MuscleFrameSet {
+  type: 'frame';
+  /** Sequence number chosen by the client; echoed back. */
+  id: number;
+  /** Slot of the set in the client's pool; echoed back. */
+  slot: number;
+  measureVolume: boolean;
+}
+
+export interface MuscleErrorMessage {
+  type: 'error';
+  id: number;
+  message: string;
+}
+
+export type MuscleRequest = MuscleInitMessage | MuscleFrameMessage;
+export type MuscleReply = MuscleFrameMessage | MuscleErrorMessage;
+
+/** Transfer list of a frame set (the four underlying buffers). */
+export function frameTransfer(set: MuscleFrameSet, list: Transferable[]): Transferable[] {
+  list.length = 0;
+  list.push(set.world.buffer, set.positions.buffer, set.normals.buffer, set.metrics.buffer);
+  return list;
+}
+
+/**
+ * The worker's side: give it a `post` (self.postMessage in the worker) and feed it every incoming
+ * message. Evaluates each frame into the buffers it came with and sends them back.
+ */
+export function createMuscleWorkerHandler(post: (message: MuscleReply, transfer: Transferable[]) => void): (message: MuscleRequest) => void {
+  let evaluator: MuscleEvaluator | null = null;
+  const transfer: Transferable[] = [];
+  const options = { measureVolume: false };
+  return (message) => {
+    if (message.type === 'init') {
+      evaluator = createMuscleEvaluator(message.system);
+      return;
+    }
+    if (message.type === 'frame') {
+      try {
+        if (!evaluator) throw new Error('muscle worker: frame before init');
+        options.measureVolume = message.measureVolume;
+        evaluator.evaluate(message.world, message, options);
+        post(message, frameTransfer(message, transfer));
+      } catch (e) {
+        // The buffers stay here; the client treats an error reply like a dead worker.
+        post({ type: 'error', id: message.id, message: e instanceof Error ? e.message : String(e) }, []);
+      }
+    }
+  };
+}

@@ -1,0 +1,197 @@
+// The muscle client on both paths: the main-thread fallback (what Node gives: no Worker), and the
+// worker protocol driven through a real MessageChannel (transfers detach buffers exactly as a Worker
+// does) running the worker's own handler. Results must be identical to a direct evaluation.
+import { afterEach, describe, expect, it } from 'vitest';
+import catalogue from '../../src/muscles/catalogue.json' with { type: 'json' };
+import { createMuscleEvaluator, createMuscleFrame } from '../../src/muscles/evaluate.ts';
+import { createMuscleSystem } from '../../src/muscles/system.ts';
+import { MuscleClient, type MuscleWorkerLike } from '../../src/workers/muscle-client.ts';
+import { createMuscleWorkerHandler, type MuscleReply, type MuscleRequest } from '../../src/workers/muscle-protocol.ts';
+import { axisAngle, rigWorld } from './muscles-rig.ts';
+
+const system = createMuscleSystem(catalogue);
+const poses = [0, 0.4, 0.9, 1.4, 2.0].map((elbow, i) => rigWorld(system.landmarks, { elbow, knee: elbow * 0.8, shoulder: axisAngle([1, 0.2, 0], -0.3 * i) }));
+
+function direct(world: Float32Array, measureVolume = false): { positions: Float32Array; normals: Float32Array; metrics: Float32Array } {
+  return createMuscleEvaluator(system).evaluate(world, createMuscleFrame(system), { measureVolume });
+}
+
+interface FakeWorker extends MuscleWorkerLike {
+  /** Fires the worker's error event (a crash). */
+  crash(): void;
+  /** Stop answering (a hang). */
+  hang(): void;
+  posted: number;
+}
+
+const open: FakeWorker[] = [];
+afterEach(() => {
+  for (const w of open.splice(0)) w.terminate();
+});
+
+/** A Worker stand-in: a MessageChannel whose far end runs the worker's message handler. */
+function channelWorker(): FakeWorker {
+  const { port1, port2 } = new MessageChannel();
+  let hung = false;
+  const handle = createMuscleWorkerHandler((m, t) => {
+    if (!hung) port2.postMessage(m, t);
+  });
+  port2.onmessage = (ev: MessageEvent<MuscleRequest>) => handle(ev.data);
+  const target = new EventTarget();
+  port1.onmessage = (ev: MessageEvent<MuscleReply>) => target.dispatchEvent(new MessageEvent('message', { data: ev.data }));
+  const w: FakeWorker = {
+    posted: 0,
+    postMessage(m: MuscleRequest, t: Transferable[]) {
+      w.posted++;
+      port1.postMessage(m, t);
+    },
+    addEventListener(type: string, fn: (e: never) => void) {
+      target.addEventListener(type, fn as EventListener);
+    },
+    terminate() {
+      port1.close();
+      port2.close();
+    },
+    crash() {
+      target.dispatchEvent(new Event('error'));
+    },
+    hang() {
+      hung = true;
+    },
+  };
+  open.push(w);
+  return w;
+}
+
+function expectSame(a: { positions: Float32Array; normals: Float32Array; metrics: Float32Array }, b: { positions: Float32Array; normals: Float32Array; metrics: Float32Array }): void {
+  // bit-identical: same code on the same float inputs
+  expect(Buffer.from(a.positions.buffer).equals(Buffer.from(b.positions.buffer))).toBe(true);
+  expect(Buffer.from(a.normals.buffer).equals(Buffer.from(b.normals.buffer))).toBe(true);
+  expect(Buffer.from(a.metrics.buffer).equals(Buffer.from(b.metrics.buffer))).toBe(true);
+}
+
+describe('muscle client, main-thread path', () => {
+  it('falls back to the main thread where Worker does not exist (Node) and matches a direct evaluation', async () => {
+    expect(typeof (globalThis as { Worker?: unknown }).Worker).toBe('undefined');
+    const client = new MuscleClient(system);
+    expect(client.mode).toBe('main');
+    for (const world of poses) {
+      const frame = await client.generateAsync(world);
+      expectSame(frame, direct(world));
+      expect(client.running).toBe(false);
+    }
+    client.dispose();
+  });
+
+  it('ping-pongs two frame sets without allocating new ones', () => {
+    const client = new MuscleClient(system, { worker: false });
+    const seen = new Set<Float32Array>();
+    client.onframe = (frame) => seen.add(frame.positions);
+    for (let i = 0; i < 6; i++) expect(client.generate(poses[i % poses.length])).toBe(true);
+    expect(seen.size).toBe(2);
+    client.dispose();
+  });
+});
+
+describe('muscle client, worker path (MessageChannel running the worker handler)', () => {
+  it('gives results identical to the main thread, with buffers transferred out and re-attached', async () => {
+    const worker = channelWorker();
+    const client = new MuscleClient(system, { worker: () => worker, measureVolume: true });
+    expect(client.mode).toBe('worker');
+    const buffers = new Set<ArrayBufferLike>();
+    for (const world of poses) {
+      const done = client.generateAsync(world);
+      expect(client.running).toBe(true);
+      const frame = await done;
+      expect(client.running).toBe(false);
+      expectSame(frame, direct(world, true));
+      buffers.add(frame.positions.buffer);
+    }
+    // every reply brings the buffers back (a transfer makes new ArrayBuffer objects), never more sets
+    expect(buffers.size).toBe(poses.length);
+    expect(client.mode).toBe('worker');
+    client.dispose();
+  });
+
+  it('never blocks: while a frame is in flight, newer requests queue and only the newest is computed', async () => {
+    const worker = channelWorker();
+    const client = new MuscleClient(system, { worker: () => worker });
+    const ids: number[] = [];
+    client.onframe = (_f, id) => ids.push(id);
+    expect(client.generate(poses[0])).toBe(true);
+    expect(client.latest).toBeNull(); // nothing finished yet: the renderer shows nothing new
+    expect(client.generate(poses[1])).toBe(false);
+    expect(client.generate(poses[2])).toBe(false);
+    const last = await client.generateAsync(poses[3]);
+    expectSame(last, direct(poses[3]));
+    expect(ids).toEqual([1, 2]);
+    expect(worker.posted).toBe(3); // init + first + newest
+    client.dispose();
+  });
+
+  it('continues on the main thread when the worker dies mid-frame, redoing that frame', async () => {
+    const worker = channelWorker();
+    const reasons: string[] = [];
+    const client = new MuscleClient(system, { worker: () => worker, onFallback: (r) => reasons.push(r) });
+    await client.generateAsync(poses[0]);
+    const done = client.generateAsync(poses[1]);
+    worker.crash();
+    const frame = await done;
+    expect(client.mode).toBe('main');
+    expect(reasons[0]).toMatch(/worker error/);
+    expectSame(frame, direct(poses[1]));
+    expectSame(await client.generateAsync(poses[2]), direct(poses[2]));
+    client.dispose();
+  });
+
+  it('treats a worker that stops answering as dead', async () => {
+    const worker = channelWorker();
+    const client = new MuscleClient(system, { worker: () => worker, deadAfterMs: 30 });
+    await client.generateAsync(poses[0]);
+    worker.hang();
+    expect(client.generate(poses[1])).toBe(true);
+    await new Promise((r) => setTimeout(r, 60));
+    const frame = await client.generateAsync(poses[2]);
+    expect(client.mode).toBe('main');
+    expectSame(frame, direct(poses[2]));
+    client.dispose();
+  });
+
+  it('falls back when the worker cannot start or reports an error', async () => {
+    const reasons: string[] = [];
+    const broken = new MuscleClient(system, {
+      worker: () => {
+        throw new Error('blocked by CSP');
+      },
+      onFallback: (r) => reasons.push(r),
+    });
+    expect(broken.mode).toBe('main');
+    expect(reasons).toEqual(['worker could not start: blocked by CSP']);
+    expectSame(await broken.generateAsync(poses[1]), direct(poses[1]));
+    broken.dispose();
+
+    // a worker whose handler never got the init answers with an error reply
+    const { port1, port2 } = new MessageChannel();
+    const handle = createMuscleWorkerHandler((m, t) => port2.postMessage(m, t));
+    port2.onmessage = (ev: MessageEvent<MuscleRequest>) => {
+      if (ev.data.type !== 'init') handle(ev.data);
+    };
+    const target = new EventTarget();
+    port1.onmessage = (ev: MessageEvent<MuscleReply>) => target.dispatchEvent(new MessageEvent('message', { data: ev.data }));
+    const client = new MuscleClient(system, {
+      worker: () => ({
+        postMessage: (m: MuscleRequest, t: Transferable[]) => port1.postMessage(m, t),
+        addEventListener: (type: string, fn: (e: never) => void) => target.addEventListener(type, fn as EventListener),
+        terminate: () => {
+          port1.close();
+          port2.close();
+        },
+      }),
+      onFallback: (r) => reasons.push(r),
+    });
+    expectSame(await client.generateAsync(poses[4]), direct(poses[4]));
+    expect(client.mode).toBe('main');
+    expect(reasons[1]).toMatch(/worker failed: muscle worker: frame before init/);
+    client.dispose();
+  });
+});
