@@ -265,6 +265,7 @@ export abstract class SinewPlayerBase extends HTMLElement {
     const cameraMoving = stage.update(dt, this.playerFigures.length ? this.subject : null);
     stage.setFocus(this.subject.position, this.subject.radius);
     stage.render();
+    this.renderCount++;
     this.dirty = false;
     if (more || cameraMoving) this.requestRender();
     else this.lastFrameTime = -1; // the next frame after idling starts with dt = 0
@@ -287,6 +288,15 @@ export abstract class SinewPlayerBase extends HTMLElement {
     this.canvas = fresh;
     this.lastFrameTime = -1;
   }
+
+  /**
+   * How many frames this player has drawn (diagnostics: a paused, idle player must not draw, and
+   * the browser tests check it does not).
+   */
+  get framesRendered(): number {
+    return this.renderCount;
+  }
+  private renderCount = 0;
 
   /** True when something changed since the last drawn frame. */
   protected get needsRender(): boolean {

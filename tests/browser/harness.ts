@@ -20,7 +20,7 @@ import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type ConsoleMessage, type Page } from 'playwright-core';
 import { preview, type PreviewServer } from 'vite';
-import { afterAll, beforeAll } from 'vitest';
+import { afterAll, afterEach, beforeAll } from 'vitest';
 
 export const REPO_ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
 export const DIST = join(REPO_ROOT, 'dist');
@@ -165,7 +165,7 @@ export async function openPage(browser: Browser, server: AppServer, path = '', o
 export interface BrowserApp {
   readonly server: AppServer;
   readonly browser: Browser;
-  /** A fresh page (own context) on `path` relative to the app's base URL. */
+  /** A fresh page (own context) on `path` relative to the app's base URL; closed after the test. */
   open(path?: string, options?: OpenOptions): Promise<PageSession>;
 }
 
@@ -179,8 +179,12 @@ export function useBrowserApp(): BrowserApp {
     server = await startPreview();
     browser = await launchBrowser();
   });
+  // Each test's pages close after it: a playing page left open keeps a CPU core busy rendering.
+  afterEach(async () => {
+    for (const s of sessions.splice(0)) await s.close().catch(() => {});
+  });
   afterAll(async () => {
-    for (const s of sessions) await s.close().catch(() => {});
+    for (const s of sessions.splice(0)) await s.close().catch(() => {});
     await browser?.close();
     await server?.close();
   });

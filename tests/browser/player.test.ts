@@ -1,0 +1,278 @@
+// The app in headless Chromium: loads clean and stays on its origin, draws the skeleton where its
+// joints project, plays by the wall clock, renders on demand, and loads (or refuses) dropped files.
+
+import { describe, expect, it } from 'vitest';
+import { dropFiles, fixtureText, pauseAt, projectJoints, samplePlayerPixels, useBrowserApp, waitForPlayer, type PageSession } from './harness';
+
+const app = useBrowserApp();
+
+/** Frames of an AMC by counting its frame-number lines (independent of the parser under test). */
+function countFrames(amc: string): number {
+  return amc.split(/\r?\n/).filter((l) => /^\d+\s*$/.test(l)).length;
+}
+
+/** Distance of a colour from the background (#16181d), summed over channels. */
+function fromBackground([r, g, b]: number[]): number {
+  return Math.abs(r - 0x16) + Math.abs(g - 0x18) + Math.abs(b - 0x1d);
+}
+
+async function openApp(): Promise<PageSession> {
+  const s = await app.open();
+  await waitForPlayer(s.page);
+  return s;
+}
+
+describe('the app page', () => {
+  it('loads the bundled clip with no console error and no request to another origin', async () => {
+    const s = await openApp();
+    const info = await s.page.evaluate(() => document.querySelector('sinew-player')!.figures);
+    expect(info).toHaveLength(1);
+    expect(info[0]).toMatchObject({ asfFile: '60.asf', amcFile: '60_01.amc', frameCount: 2242, frameRate: 120, boneCount: 31 });
+    expect(info[0].duration).toBeCloseTo(2241 / 120, 9);
+    // The info panel shows the same numbers (as text).
+    await expect.poll(() => s.page.textContent('#figures')).toContain('2,242');
+    const panel = (await s.page.textContent('#figures'))!;
+    expect(panel).toContain('60.asf');
+    expect(panel).toContain('120 Hz');
+    expect(panel).toContain('31');
+    // Let it play a little, so any lazily loaded resource has had its chance to be requested.
+    await s.page.waitForFunction(() => document.querySelector('sinew-player')!.currentTime > 0.3);
+    expect(s.requests.some((u) => u.endsWith('/clips/60/60_01.amc'))).toBe(true);
+    s.expectClean();
+    // The about box carries the CMU acknowledgement.
+    const about = await s.page.textContent('#about');
+    expect(about).toContain('The data used in this project was obtained from mocap.cs.cmu.edu.');
+    expect(about).toContain('The database was created with funding from NSF EIA-0196217.');
+  });
+
+  it('draws the skeleton where its joints project, and only there', async () => {
+    const s = await openApp();
+    await pauseAt(s.page, 1.0);
+    const joints = (await projectJoints(s.page)).filter((j) => j.visible);
+    expect(joints.length).toBe(31);
+    const hits = await samplePlayerPixels(s.page, joints, 2);
+    // The first figure is amber (#e9b35a): lit, it stays clearly red > blue and far from the background.
+    const figureLike = hits.filter((h) => fromBackground(h.rgba) > 90 && h.rgba[0] > h.rgba[2] + 20);
+    expect(figureLike.length).toBeGreaterThanOrEqual(Math.ceil(joints.length * 0.9));
+
+    // Control: the same test 25% of the canvas width to the left of the figure finds no figure.
+    const width = await s.page.evaluate(() => document.querySelector('sinew-player')!.clientWidth);
+    const minX = Math.min(...joints.map((j) => j.x));
+    const away = joints.map((j) => ({ x: Math.max(2, minX - width * 0.25 - (j.x - minX) * 0.1), y: j.y }));
+    const misses = await samplePlayerPixels(s.page, away, 2);
+    expect(misses.filter((h) => fromBackground(h.rgba) > 90 && h.rgba[0] > h.rgba[2] + 20)).toHaveLength(0);
+
+    // In markers mode there is a sphere on every joint too.
+    await s.page.evaluate(() => (document.querySelector('sinew-player')!.viewMode = 'markers'));
+    const markerHits = await samplePlayerPixels(s.page, joints, 2);
+    expect(markerHits.filter((h) => fromBackground(h.rgba) > 90).length).toBeGreaterThanOrEqual(Math.ceil(joints.length * 0.9));
+    s.expectClean();
+  });
+
+  it('plays by the wall clock at the chosen speed, and draws nothing while paused', async () => {
+    const s = await openApp();
+    const result = await s.page.evaluate(async () => {
+      const p = document.querySelector('sinew-player')!;
+      const wait = (ms: number) => new Promise((r) => setTimeout(r, ms));
+      p.pause();
+      p.seek(1);
+      let timeupdates = 0;
+      p.addEventListener('timeupdate', () => timeupdates++);
+      const measure = async (rate: number) => {
+        p.playbackRate = rate;
+        p.play();
+        const w0 = performance.now();
+        const t0 = p.currentTime;
+        await wait(700);
+        const t1 = p.currentTime;
+        const w1 = performance.now();
+        p.pause();
+        return { advanced: t1 - t0, ratio: (t1 - t0) / ((w1 - w0) / 1000) };
+      };
+      const normal = await measure(1);
+      const double = await measure(2);
+      const slow = await measure(0.1);
+      p.playbackRate = 1;
+      await wait(300); // the frame pause() asked for, and any camera damping, finish first
+      const framesBefore = p.framesRendered;
+      await wait(600);
+      const framesWhilePaused = p.framesRendered - framesBefore;
+      return { normal, double, slow, timeupdates, framesWhilePaused, paused: p.paused };
+    });
+    expect(result.normal.advanced).toBeGreaterThan(0.3);
+    // Media time follows performance.now() exactly (no per-tick accumulation), whatever the frame rate.
+    expect(result.normal.ratio).toBeCloseTo(1, 2);
+    expect(result.double.ratio).toBeCloseTo(2, 2);
+    expect(result.slow.ratio).toBeCloseTo(0.1, 2);
+    expect(result.timeupdates).toBeGreaterThan(3);
+    expect(result.paused).toBe(true);
+    expect(result.framesWhilePaused).toBe(0);
+    s.expectClean();
+  });
+
+  it('steps frames with , and . and toggles play with Space', async () => {
+    const s = await openApp();
+    await pauseAt(s.page, 0.5);
+    await s.page.locator('body').click({ position: { x: 5, y: 5 } }); // focus the page, not a control
+    await s.page.keyboard.press('.');
+    await s.page.keyboard.press('.');
+    expect(await s.page.evaluate(() => document.querySelector('sinew-player')!.currentFrame)).toBe(62);
+    await s.page.keyboard.press(',');
+    expect(await s.page.evaluate(() => document.querySelector('sinew-player')!.currentFrame)).toBe(61);
+    expect(await s.page.textContent('sinew-player .frame')).toBe('frame 62 / 2242');
+    await s.page.keyboard.press('Space');
+    expect(await s.page.evaluate(() => document.querySelector('sinew-player')!.paused)).toBe(false);
+    await s.page.keyboard.press('Space');
+    expect(await s.page.evaluate(() => document.querySelector('sinew-player')!.paused)).toBe(true);
+    // Arrow keys turn the view about the subject by 15 degrees.
+    const before = await s.page.evaluate(() => document.querySelector('sinew-player')!.cameraOrbit!.azimuthDeg);
+    await s.page.keyboard.press('ArrowRight');
+    const after = await s.page.evaluate(() => document.querySelector('sinew-player')!.cameraOrbit!.azimuthDeg);
+    expect((((after - before) % 360) + 360) % 360).toBeCloseTo(15, 6);
+    s.expectClean();
+  });
+});
+
+describe('loading files', () => {
+  const asf02 = fixtureText('cmu/02/02.asf');
+  const amc02 = fixtureText('cmu/02/02_01.amc');
+
+  it('loads an .asf and an .amc dropped together', async () => {
+    const s = await openApp();
+    await dropFiles(s.page, [
+      { name: '02.asf', text: asf02 },
+      { name: '02_01.amc', text: amc02 },
+    ]);
+    await s.page.waitForFunction(() => document.querySelector('sinew-player')!.figures[0]?.amcFile === '02_01.amc');
+    const info = await s.page.evaluate(() => document.querySelector('sinew-player')!.figures);
+    expect(info).toHaveLength(1);
+    expect(info[0].frameCount).toBe(countFrames(amc02));
+    expect(info[0].asfFile).toBe('02.asf');
+    expect(await s.page.isHidden('#drop-overlay')).toBe(true);
+    s.expectClean();
+  });
+
+  it('pairs files dropped one after the other, and adds figures alongside', async () => {
+    const s = await openApp();
+    await dropFiles(s.page, [{ name: '02.asf', text: asf02 }]);
+    await expect.poll(() => s.page.textContent('#notice')).toContain('02.asf is ready');
+    expect(await s.page.evaluate(() => document.querySelector('sinew-player')!.figures[0].amcFile)).toBe('60_01.amc');
+    await dropFiles(s.page, [{ name: '02_01.amc', text: amc02 }], '[data-drop="add"]');
+    await s.page.waitForFunction(() => document.querySelector('sinew-player')!.figures.length === 2);
+    const info = await s.page.evaluate(() => document.querySelector('sinew-player')!.figures);
+    expect(info.map((f) => f.amcFile)).toEqual(['60_01.amc', '02_01.amc']);
+    expect(info[0].color).not.toBe(info[1].color);
+    expect(await s.page.isHidden('#notice')).toBe(true);
+    // Both figures are drawn: the second one's joints hit its own (blue) colour.
+    await pauseAt(s.page, 1.0);
+    const joints = (await projectJoints(s.page, 1)).filter((j) => j.visible);
+    expect(joints.length).toBeGreaterThan(20);
+    const hits = await samplePlayerPixels(s.page, joints, 2);
+    expect(hits.filter((h) => fromBackground(h.rgba) > 90).length).toBeGreaterThanOrEqual(Math.ceil(joints.length * 0.8));
+    s.expectClean();
+  });
+
+  it('shows a broken AMC in a dismissable error panel and keeps playing the old clip', async () => {
+    const s = await openApp();
+    const lines = amc02.split('\n');
+    const bad = lines.findIndex((l) => l.startsWith('lfemur')) + 60; // a bone line a few frames in
+    const broken = lines.map((l, i) => (i === bad ? l.replace(/-?\d+(\.\d+)?(e[-+]?\d+)?/i, '12x.5') : l)).join('\n');
+    expect(broken).not.toBe(amc02);
+    await s.page.evaluate(() => document.querySelector('sinew-player')!.play());
+    await dropFiles(s.page, [
+      { name: '02.asf', text: asf02 },
+      { name: '02_01.amc', text: broken },
+    ]);
+    const panel = s.page.locator('#errors .error');
+    await expect.poll(() => panel.count()).toBe(1);
+    const text = (await panel.textContent())!;
+    expect(text).toContain('02_01.amc');
+    expect(text).toContain(`line ${bad + 1}`);
+    // The old clip is still there and still playing.
+    const t0 = await s.page.evaluate(() => document.querySelector('sinew-player')!.currentTime);
+    await s.page.waitForTimeout(300);
+    const state = await s.page.evaluate(() => {
+      const p = document.querySelector('sinew-player')!;
+      return { amc: p.figures.map((f) => f.amcFile), paused: p.paused, t: p.currentTime };
+    });
+    expect(state.amc).toEqual(['60_01.amc']);
+    expect(state.paused).toBe(false);
+    expect(state.t).not.toBe(t0);
+    await panel.locator('.error-close').click();
+    expect(await panel.count()).toBe(0);
+    // Console errors are allowed here? No: a bad file is a handled, reported condition.
+    s.expectClean();
+  });
+
+  it('names the bones when a motion does not match its skeleton', async () => {
+    const s = await openApp();
+    const renamed = amc02.replace(/^lfemur /gm, 'leftthigh ').replace(/^rtoes /gm, 'righttoes ');
+    await dropFiles(s.page, [
+      { name: '02.asf', text: asf02 },
+      { name: '02_01.amc', text: renamed },
+    ]);
+    const panel = s.page.locator('#errors .error');
+    await expect.poll(() => panel.count()).toBe(1);
+    const text = (await panel.textContent())!;
+    expect(text).toContain('does not fit the skeleton');
+    expect(text).toContain("'leftthigh'");
+    expect(text).toContain("'righttoes'");
+    s.expectClean();
+  });
+
+  it('never turns file names or content into markup', async () => {
+    const s = await openApp();
+    const evil = '<img src=x onerror="window.__owned=1">';
+    await dropFiles(s.page, [
+      { name: '02.asf', text: asf02 },
+      { name: `${evil}.amc`, text: `:FULLY-SPECIFIED\n:DEGREES\n1\nroot ${evil}\n` },
+    ]);
+    const panel = s.page.locator('#errors .error');
+    await expect.poll(() => panel.count()).toBe(1);
+    expect(await panel.textContent()).toContain(evil);
+    expect(await s.page.evaluate(() => document.querySelectorAll('#errors img').length)).toBe(0);
+    expect(await s.page.evaluate(() => (window as unknown as { __owned?: number }).__owned)).toBeUndefined();
+    s.expectNoForeignRequests();
+  });
+});
+
+describe('<sinew-player> API', () => {
+  it('loads text, fires load and error events with details, and loads several pairs', async () => {
+    const s = await openApp();
+    const asf = fixtureText('cmu/09/09-run.asf');
+    const amc = fixtureText('cmu/09/09_01.amc');
+    const result = await s.page.evaluate(
+      async ({ asf, amc }) => {
+        const p = document.querySelector('sinew-player')!;
+        const events: string[] = [];
+        p.addEventListener('load', (e) => events.push(`load:${(e as CustomEvent).detail.figures.length}`));
+        p.addEventListener('error', (e) => {
+          const d = (e as unknown as CustomEvent).detail;
+          events.push(`error:${d.type}:${d.file}:${d.line}`);
+        });
+        const loaded = await p.load({ asf: { name: '09-run.asf', text: asf }, amc: { name: '09_01.amc', text: amc } });
+        let rejected = '';
+        try {
+          await p.load({ asf: { name: '09-run.asf', text: asf }, amc: { name: 'bad.amc', text: ':FULLY-SPECIFIED\n:DEGREES\n1\nroot 1 2 zz 4 5 6\n2\nroot 1 2 3 4 5 6\n' } });
+        } catch (e) {
+          rejected = (e as Error).name;
+        }
+        const pair = await p.load([
+          { asf: 'clips/60/60.asf', amc: 'clips/60/60_01.amc' },
+          { asf: 'clips/61/61.asf', amc: 'clips/61/61_01.amc' },
+        ]);
+        return { loaded, rejected, pair, events, duration: p.duration, frameCount: p.frameCount };
+      },
+      { asf, amc },
+    );
+    expect(result.loaded).toHaveLength(1);
+    expect(result.loaded[0].frameCount).toBe(countFrames(amc));
+    expect(result.rejected).toBe('ParseError');
+    expect(result.events[0]).toBe('load:1');
+    expect(result.events[1]).toMatch(/^error:parse:bad\.amc:4$/);
+    expect(result.events[2]).toBe('load:2');
+    expect(result.pair.map((f) => f.amcFile)).toEqual(['60_01.amc', '61_01.amc']);
+    expect(result.frameCount).toBe(2242);
+    expect(result.duration).toBeCloseTo(2241 / 120, 9);
+  });
+});
