@@ -242,10 +242,8 @@ export function parseAmc(text: string, asf: AsfData, fileName = 'motion.amc', op
       if (e >= 0) {
         const name = entryNames[e]!;
         const len = name.length;
-        let k = 0;
-        while (k < len && text.charCodeAt(pos + k) === name.charCodeAt(k)) k++;
         const after = pos + len < n ? text.charCodeAt(pos + len) : -1;
-        if (k === len && (after === -1 || after === CH_SPACE || after === CH_TAB || after === CH_CR || after === CH_LF || after === CH_HASH)) {
+        if ((after === CH_SPACE || after === CH_TAB || after === CH_CR || after === CH_LF || after === CH_HASH || after === -1) && text.startsWith(name, pos)) {
           pos += len;
         } else {
           e = -1;
