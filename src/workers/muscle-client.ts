@@ -35,7 +35,8 @@ export interface MuscleClientOptions {
   onFallback?: (reason: string) => void;
 }
 
-export type MuscleFrameListener = (frame: MuscleFrame, id: number) => void;
+/** `tag`: the number given to the generate() call whose input produced this frame (e.g. its clip time). */
+export type MuscleFrameListener = (frame: MuscleFrame, id: number, tag: number) => void;
 
 type SlotState = 'free' | 'busy' | 'shown';
 
@@ -69,6 +70,8 @@ export class MuscleClient {
   private requests = 0;
   private pendingRequest = 0;
   private inFlightRequest = 0;
+  private pendingTag = 0;
+  private inFlightTag = 0;
   private waiters: Array<{ request: number; resolve: (frame: MuscleFrame) => void }> = [];
 
   constructor(system: MuscleSystem, options: MuscleClientOptions = {}) {
@@ -125,8 +128,9 @@ export class MuscleClient {
    * Asks for the muscles at `world` (3 floats per landmark, system order; copied, so the caller may
    * reuse its array at once). Returns true if the frame started (or, on the main thread, finished)
    * now, false if it was queued behind the frame in flight (only the newest queued frame is kept).
+   * `tag` comes back with the frame (onframe's third argument).
    */
-  generate(world: ArrayLike<number>): boolean {
+  generate(world: ArrayLike<number>, tag = 0): boolean {
     if (this.disposed) throw new Error('MuscleClient: generate() after dispose()');
     const n = this.pending.length;
     if (world.length < n) throw new RangeError(`MuscleClient: world has ${world.length} values, expected ${n} (3 per landmark)`);
@@ -138,9 +142,10 @@ export class MuscleClient {
       for (let i = 0; i < n; i++) this.pending[i] = world[i];
       this.hasPending = true;
       this.pendingRequest = request;
+      this.pendingTag = tag;
       return false;
     }
-    this.start(world, request);
+    this.start(world, request, tag);
     return true;
   }
 
@@ -175,7 +180,7 @@ export class MuscleClient {
     return -1;
   }
 
-  private start(world: ArrayLike<number>, request: number): void {
+  private start(world: ArrayLike<number>, request: number, tag: number): void {
     const slot = this.freeSlot();
     // With at least two sets, one shown and none in flight, a free one always exists.
     if (slot < 0) throw new Error('MuscleClient: no free frame set');
@@ -189,6 +194,7 @@ export class MuscleClient {
       this.inFlight = slot;
       this.inFlightId = id;
       this.inFlightRequest = request;
+      this.inFlightTag = tag;
       this.postedAt = now();
       const m = this.message;
       m.id = id;
@@ -201,7 +207,7 @@ export class MuscleClient {
       return;
     }
     this.evaluator!.evaluate(set.world, set, this.evalOptions);
-    this.finish(slot, id, request);
+    this.finish(slot, id, request, tag);
   }
 
   private receive(reply: MuscleReply): void {
@@ -219,19 +225,19 @@ export class MuscleClient {
     set.normals = reply.normals;
     set.metrics = reply.metrics;
     this.inFlight = -1;
-    this.finish(slot, reply.id, this.inFlightRequest);
+    this.finish(slot, reply.id, this.inFlightRequest, this.inFlightTag);
     if (this.hasPending && !this.disposed) {
       this.hasPending = false;
-      this.start(this.pending, this.pendingRequest);
+      this.start(this.pending, this.pendingRequest, this.pendingTag);
     }
   }
 
-  private finish(slot: number, id: number, request: number): void {
+  private finish(slot: number, id: number, request: number, tag: number): void {
     if (this.shown >= 0) this.state[this.shown] = 'free';
     this.state[slot] = 'shown';
     this.shown = slot;
     const frame = this.sets[slot];
-    this.onframe?.(frame, id);
+    this.onframe?.(frame, id, tag);
     if (this.waiters.length > 0) {
       const ready = this.waiters.filter((w) => w.request <= request);
       if (ready.length > 0) {
@@ -264,8 +270,9 @@ export class MuscleClient {
       this.state[lost] = 'free';
       const redo = this.hasPending ? this.pending : this.lastSent;
       const request = this.hasPending ? this.pendingRequest : this.inFlightRequest;
+      const tag = this.hasPending ? this.pendingTag : this.inFlightTag;
       this.hasPending = false;
-      this.start(redo, request);
+      this.start(redo, request, tag);
     }
   }
 }
