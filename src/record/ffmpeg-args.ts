@@ -6,6 +6,7 @@
 // and is deleted; at the end the concat demuxer joins the segments with `-c copy` (no re-encode). Raw
 // memory stays at about two chunks whatever the length.
 import type { RecordOptions } from './types.ts';
+import { i420Size, type YuvMatrix } from './yuv.ts';
 
 /** Formats the ffmpeg path encodes (png is a canvas snapshot, see snapshot.ts). */
 export type FfmpegVideoFormat = 'mp4' | 'webm' | 'mpg' | 'gif';
@@ -19,10 +20,32 @@ export interface SegmentSpec {
 
 export const SEGMENT_EXTENSION: Record<FfmpegVideoFormat, string> = { mp4: 'mp4', webm: 'webm', mpg: 'mpg', gif: 'gif' };
 
-/** Raw input: RGBA, top row first, exactly the FrameSource layout. */
-function rawInput(spec: SegmentSpec, file: string): string[] {
-  return ['-f', 'rawvideo', '-pix_fmt', 'rgba', '-s', `${spec.width}x${spec.height}`, '-framerate', String(spec.fps), '-i', file];
+/**
+ * Pixel layout of the raw chunks. Video formats get I420 converted on the main thread (yuv.ts: much
+ * cheaper than ffmpeg's own converter in wasm, and 1.5 instead of 4 bytes per pixel); GIF keeps RGBA,
+ * since its palette is chosen in RGB.
+ */
+export function rawPixelFormat(format: FfmpegVideoFormat): 'yuv420p' | 'rgba' {
+  return format === 'gif' ? 'rgba' : 'yuv420p';
 }
+
+/** YUV matrix of the I420 chunks: BT.709 for MP4/WebM (and so tagged), BT.601 for MPEG-1 (untagged). */
+export function rawYuvMatrix(format: FfmpegVideoFormat): YuvMatrix {
+  return format === 'mpg' ? 'bt601' : 'bt709';
+}
+
+/** Bytes of one raw frame in a chunk. */
+export function rawFrameBytes(spec: SegmentSpec): number {
+  return rawPixelFormat(spec.format) === 'rgba' ? spec.width * spec.height * 4 : i420Size(spec.width, spec.height);
+}
+
+/** Raw input: top row first, frames back to back. */
+function rawInput(spec: SegmentSpec, file: string, pixelFormat = rawPixelFormat(spec.format)): string[] {
+  return ['-f', 'rawvideo', '-pix_fmt', pixelFormat, '-s', `${spec.width}x${spec.height}`, '-framerate', String(spec.fps), '-i', file];
+}
+
+/** Colour tags for what yuv.ts wrote, so players convert back with the same matrix. */
+const BT709_TAGS = ['-colorspace', 'bt709', '-color_primaries', 'bt709', '-color_trc', 'bt709', '-color_range', 'tv'];
 
 /**
  * VP8 target bitrate, bits/s: about 0.1 bit per pixel per frame (2.8 Mbit/s at 720p30), the usual
@@ -38,19 +61,20 @@ export function encoderArgs(spec: SegmentSpec): string[] {
     case 'mp4':
       // ultrafast: ~160 fps at 640x360 in single-thread wasm (medium manages ~36). Constrained
       // Baseline, which every player decodes. CRF 20: visually clean for rendered scenes.
-      return ['-c:v', 'libx264', '-preset', 'ultrafast', '-crf', '20', '-pix_fmt', 'yuv420p', '-f', 'mp4'];
+      return ['-c:v', 'libx264', '-preset', 'ultrafast', '-crf', '20', '-pix_fmt', 'yuv420p', ...BT709_TAGS, '-f', 'mp4'];
     case 'webm':
       // VP8 (libvpx-vp9 crashes in this core). realtime + cpu-used 8 is the fast setting; one thread,
       // since libvpx threads are erratic on 2 cores; CRF 10 capped by the target bitrate.
       return [
         '-c:v', 'libvpx', '-deadline', 'realtime', '-cpu-used', '8', '-threads', '1', '-auto-alt-ref', '0',
-        '-crf', '10', '-b:v', String(vp8Bitrate(spec)), '-pix_fmt', 'yuv420p', '-f', 'webm',
+        '-crf', '10', '-b:v', String(vp8Bitrate(spec)), '-pix_fmt', 'yuv420p', ...BT709_TAGS, '-f', 'webm',
       ];
     case 'mpg':
       // MPEG-1 (the paper's format) in an MPEG program stream; fixed quantiser 3, GOP of 15 frames.
       return ['-c:v', 'mpeg1video', '-q:v', '3', '-g', '15', '-pix_fmt', 'yuv420p', '-f', 'mpeg'];
     case 'gif':
-      return ['-f', 'gif'];
+      // -loop 0: the NETSCAPE extension "loop forever", as teaching pages expect.
+      return ['-loop', '0', '-f', 'gif'];
   }
 }
 
@@ -68,9 +92,9 @@ export function segmentArgs(spec: SegmentSpec, rawFile: string, outFile: string,
   return [...rawInput(spec, rawFile), ...encoderArgs(spec), outFile];
 }
 
-/** GIF palette from a raw file of sample frames spread over the recording. */
+/** GIF palette from a raw RGBA file of sample frames spread over the recording. */
 export function paletteArgs(spec: SegmentSpec, sampleFile: string, outFile: string): string[] {
-  return [...rawInput(spec, sampleFile), '-vf', 'palettegen=max_colors=256:stats_mode=full', '-frames:v', '1', '-update', '1', outFile];
+  return [...rawInput(spec, sampleFile, 'rgba'), '-vf', 'palettegen=max_colors=256:stats_mode=full', '-frames:v', '1', '-update', '1', outFile];
 }
 
 /** The concat demuxer's list file. Names are our own (seg00000.mp4 ...), never user data. */
@@ -78,26 +102,44 @@ export function concatList(segmentFiles: readonly string[]): string {
   return segmentFiles.map((f) => `file '${f}'\n`).join('');
 }
 
-/** Joins the segments without re-encoding. */
-export function concatArgs(spec: SegmentSpec, listFile: string, outFile: string): string[] {
-  const muxer: Record<FfmpegVideoFormat, string[]> = {
+/**
+ * Joins the segments without re-encoding. Not for GIF: `-c copy` would carry each segment's header
+ * into the stream; gif-join.ts splices GIF segments instead.
+ */
+export function concatArgs(spec: SegmentSpec & { format: Exclude<FfmpegVideoFormat, 'gif'> }, listFile: string, outFile: string): string[] {
+  const muxer: Record<Exclude<FfmpegVideoFormat, 'gif'>, string[]> = {
     // faststart: moov before mdat, so the file plays while it downloads / streams.
     mp4: ['-movflags', '+faststart', '-f', 'mp4'],
     webm: ['-f', 'webm'],
     mpg: ['-f', 'mpeg'],
-    // loop 0 = loop forever, as teaching pages expect.
-    gif: ['-loop', '0', '-f', 'gif'],
   };
   return ['-f', 'concat', '-safe', '0', '-i', listFile, '-c', 'copy', ...muxer[spec.format], outFile];
 }
 
 /**
- * Frames per raw chunk: as many as fit in `budgetBytes` (at least 1). With the default 96 MiB that is
- * 109 frames at 640x360, 27 at 1280x720 and 12 at 1920x1080; at most two chunks are alive at once
- * (one rendering on the main thread, one being encoded), whatever the recording's length.
+ * Frames per raw chunk: about `seconds` of video, but never more than fit in `budgetBytes`.
+ *
+ * - Memory: at most two chunks are alive at once (one being filled on the main thread, one being
+ *   encoded), whatever the recording's length. With the 96 MiB default, 1 s of 1080p60 I420 (60 x
+ *   3.1 MB) is cut to 32 frames.
+ * - Overlap: the stage that finishes first waits for the other at most one chunk at the start and at
+ *   the end, so short chunks keep the export close to the slower stage's speed.
+ * - Cost: every segment starts with a key frame (one per second: as seekable as usual web video).
  */
-export function framesPerChunk(width: number, height: number, budgetBytes = 96 * 1024 * 1024): number {
-  return Math.max(1, Math.floor(budgetBytes / (width * height * 4)));
+export function framesPerChunk(frameBytes: number, fps: number, seconds = 1, budgetBytes = 96 * 1024 * 1024): number {
+  const byTime = Math.max(8, Math.round(fps * seconds));
+  return Math.max(1, Math.min(byTime, Math.floor(budgetBytes / frameBytes)));
+}
+
+/**
+ * GIF chunks hold a whole number of centiseconds (GIF delays are centiseconds, and ffmpeg rounds
+ * each segment's timeline from its own start): a multiple of fps / gcd(fps, 100) frames, e.g. 6 at
+ * 24 fps, 3 at 30 fps. Then the joined segments keep exact time.
+ */
+export function gifChunkFrames(perChunk: number, fps: number): number {
+  const gcd = (a: number, b: number): number => (b === 0 ? a : gcd(b, a % b));
+  const unit = fps / gcd(fps, 100);
+  return Math.max(unit, Math.floor(perChunk / unit) * unit);
 }
 
 /** Sample frames for the GIF palette: up to `max`, evenly spread, first and last included. */

@@ -4,10 +4,11 @@
 //   widgets); coreURL/wasmURL come from Vite `?url` imports, so @ffmpeg/ffmpeg never falls back to its
 //   CDN default. This module is imported dynamically on the first recording, so neither the library
 //   nor the 32 MB core is fetched before that.
-// - Streaming with bounded memory: frames are rendered into raw RGBA chunks; each chunk is written to
-//   ffmpeg's in-memory FS, encoded to a segment and deleted while the main thread renders the next
-//   chunk (encoding runs in ffmpeg.wasm's worker, so the two overlap); segments are joined with
-//   `-c copy` at the end (see ffmpeg-args.ts).
+// - Streaming with bounded memory: frames are rendered (RGBA), converted to I420 (yuv.ts; GIF stays
+//   RGBA) and packed into raw chunks of about a second; each chunk is written to ffmpeg's in-memory
+//   FS, encoded to a segment and deleted while the main thread renders the next chunk (encoding runs
+//   in ffmpeg.wasm's worker, so the two overlap); segments are joined with `-c copy` at the end (see
+//   ffmpeg-args.ts).
 // - Any failure or cancel terminates the ffmpeg instance (a wasm trap leaves it unusable, and
 //   terminating is the only way to stop a running exec and free its memory); the next recording loads
 //   a fresh one.
@@ -19,6 +20,10 @@ import {
   concatArgs,
   concatList,
   framesPerChunk,
+  gifChunkFrames,
+  rawFrameBytes,
+  rawPixelFormat,
+  rawYuvMatrix,
   paletteArgs,
   paletteSampleFrames,
   segmentArgs,
@@ -26,7 +31,9 @@ import {
 } from './ffmpeg-args.ts';
 import { guarded, ProgressMeter, throwIfAborted, Yielder } from './async.ts';
 import { validateRecordRequest } from './plan.ts';
-import { verifyRecording } from './probe.ts';
+import { rgbaToI420 } from './yuv.ts';
+import { checkMediaInfo, verifyRecording } from './probe.ts';
+import { joinGifs } from './gif-join.ts';
 import {
   RECORD_MIME,
   RecordError,
@@ -37,8 +44,10 @@ import {
 } from './types.ts';
 
 export interface FfmpegRecorderOptions {
-  /** Bytes of raw RGBA per chunk (default 96 MiB; see framesPerChunk). */
+  /** Most raw bytes per chunk (default 96 MiB; see framesPerChunk). */
   chunkBytes?: number;
+  /** Video seconds per chunk (default 1; see framesPerChunk). */
+  chunkSeconds?: number;
   /** Terminate the idle ffmpeg worker after this long, to give its memory back (default 60 s). */
   idleMs?: number;
 }
@@ -137,10 +146,12 @@ export class FfmpegRecorder implements Recorder {
   /** One recording at a time per instance: ffmpeg.wasm runs one command at a time. */
   private queue: Promise<unknown> = Promise.resolve();
   private readonly chunkBytes: number | undefined;
+  private readonly chunkSeconds: number | undefined;
   private readonly idleMs: number;
 
   constructor(options: FfmpegRecorderOptions = {}) {
     this.chunkBytes = options.chunkBytes;
+    this.chunkSeconds = options.chunkSeconds;
     this.idleMs = options.idleMs ?? 60_000;
   }
 
@@ -193,21 +204,30 @@ export class FfmpegRecorder implements Recorder {
     setStage: (s: string) => void,
   ): Promise<Blob> {
     const { width, height, frameCount } = source;
-    const frameBytes = width * height * 4;
-    const perChunk = framesPerChunk(width, height, this.chunkBytes);
+    const rgbaBytes = width * height * 4;
+    const rawBytes = rawFrameBytes(spec);
+    const toI420 = rawPixelFormat(spec.format) === 'yuv420p';
+    const matrix = rawYuvMatrix(spec.format);
+    // The source draws RGBA here; video chunks get it converted to I420 (GIF chunks take it as is).
+    const rgba = new Uint8Array(rgbaBytes);
+    const byBudget = framesPerChunk(rawBytes, spec.fps, this.chunkSeconds, this.chunkBytes);
+    const perChunk = spec.format === 'gif' ? gifChunkFrames(byBudget, spec.fps) : byBudget;
     const meter = new ProgressMeter(frameCount, onProgress);
     const yielder = new Yielder();
     const ext = SEGMENT_EXTENSION[spec.format];
     meter.report(0);
 
-    const renderInto = async (buf: Uint8Array, slot: number, k: number) => {
+    /** Renders frame k into slot `slot` of `buf` (raw layout of `frameBytes` per frame). */
+    const renderInto = async (buf: Uint8Array, slot: number, k: number, frameBytes: number, i420: boolean) => {
       setStage(`rendering frame ${k}`);
+      const target = buf.subarray(slot * frameBytes, (slot + 1) * frameBytes);
       try {
-        await source.renderFrame(k, buf.subarray(slot * frameBytes, (slot + 1) * frameBytes));
+        await source.renderFrame(k, i420 ? rgba : target);
       } catch (e) {
         throw new RecordError('source-failed', `Rendering frame ${k} failed: ${describe(e)}`, { cause: e });
       }
       throwIfAborted(signal);
+      if (i420) rgbaToI420(rgba, width, height, target, matrix);
       await yielder.maybeYield();
       throwIfAborted(signal);
     };
@@ -217,8 +237,8 @@ export class FfmpegRecorder implements Recorder {
       // One palette for the whole GIF from frames spread over it (palettegen must see all its input in
       // one run, and the whole recording is not kept).
       const samples = paletteSampleFrames(frameCount);
-      const buf = new Uint8Array(samples.length * frameBytes);
-      for (let i = 0; i < samples.length; i++) await renderInto(buf, i, samples[i]);
+      const buf = new Uint8Array(samples.length * rgbaBytes);
+      for (let i = 0; i < samples.length; i++) await renderInto(buf, i, samples[i], rgbaBytes, false);
       setStage('building the GIF palette');
       files.add('palette-src.rgba');
       await session.write('palette-src.rgba', buf, 'building the GIF palette', signal);
@@ -230,13 +250,15 @@ export class FfmpegRecorder implements Recorder {
     }
 
     const segments: string[] = [];
+    /** GIF segments leave ffmpeg's FS as soon as they are written; gif-join.ts splices them. */
+    const gifSegments: Uint8Array[] = [];
     let encodedFrames = 0;
     let encoding: Promise<void> = Promise.resolve();
     // Set when the encoder fails while the main thread renders, so rendering stops at the next frame.
     let encodeError: unknown = null;
 
     const encodeChunk = async (chunk: Uint8Array, frames: number, index: number) => {
-      const raw = `chunk${index}.rgba`;
+      const raw = `chunk${index}.raw`;
       const seg = `seg${String(index).padStart(5, '0')}.${ext}`;
       const what = `encoding frames ${encodedFrames}-${encodedFrames + frames - 1}`;
       files.add(raw);
@@ -252,6 +274,11 @@ export class FfmpegRecorder implements Recorder {
       }
       await session.remove([raw]);
       files.delete(raw);
+      if (spec.format === 'gif') {
+        gifSegments.push(await session.read(seg, signal));
+        await session.remove([seg]);
+        files.delete(seg);
+      }
       encodedFrames += frames;
       meter.report(encodedFrames);
     };
@@ -259,10 +286,10 @@ export class FfmpegRecorder implements Recorder {
     for (let first = 0, index = 0; first < frameCount; first += perChunk, index++) {
       const frames = Math.min(perChunk, frameCount - first);
       // A fresh buffer per chunk: the previous one now belongs to the ffmpeg worker.
-      const chunk = new Uint8Array(frames * frameBytes);
+      const chunk = new Uint8Array(frames * rawBytes);
       for (let i = 0; i < frames; i++) {
         if (encodeError) throw encodeError;
-        await renderInto(chunk, i, first + i);
+        await renderInto(chunk, i, first + i, rawBytes, toI420);
         meter.renderedUpTo(first + i + 1);
       }
       setStage(`waiting for the encoder`);
@@ -275,6 +302,14 @@ export class FfmpegRecorder implements Recorder {
     }
     await encoding;
 
+    if (spec.format === 'gif') {
+      setStage('joining the GIF segments');
+      const joined = joinGifs(gifSegments);
+      checkMediaInfo(joined, width, height, frameCount);
+      meter.report(frameCount);
+      return new Blob(joined.parts as Uint8Array<ArrayBuffer>[], { type: RECORD_MIME.gif });
+    }
+
     let output: string;
     if (segments.length === 1) {
       output = segments[0];
@@ -284,7 +319,7 @@ export class FfmpegRecorder implements Recorder {
       await session.write('segments.txt', concatList(segments), 'joining the segments', signal);
       output = `recording.${ext}`;
       files.add(output);
-      await session.exec(concatArgs(spec, 'segments.txt', output), 'joining the segments', frameCount, signal);
+      await session.exec(concatArgs({ ...spec, format: spec.format }, 'segments.txt', output), 'joining the segments', frameCount, signal);
       // Free the segments before reading the result, to keep the peak low.
       await session.remove(segments);
       for (const s of segments) files.delete(s);

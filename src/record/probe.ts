@@ -314,12 +314,16 @@ export function verifyRecording(format: RecordFormat, bytes: Uint8Array, width: 
     // Index errors in a truncated file surface as RangeError from DataView.
     throw new RecordError('encoder-failed', `Invalid ${format} file: ${(e as Error).message}`, { cause: e });
   }
-  const expected = format === 'png' ? 1 : frameCount;
+  checkMediaInfo(info, width, height, format === 'png' ? 1 : frameCount);
+  return info;
+}
+
+/** Throws RecordError('encoder-failed') unless size and frame count are as expected. */
+export function checkMediaInfo(info: Pick<MediaInfo, 'width' | 'height' | 'frameCount'>, width: number, height: number, frameCount: number): void {
   if (info.width !== width || info.height !== height) {
     throw new RecordError('encoder-failed', `The encoder wrote ${info.width}x${info.height}, expected ${width}x${height}`);
   }
-  if (info.frameCount !== expected) {
-    throw new RecordError('encoder-failed', `The encoder wrote ${info.frameCount} of ${expected} frames`);
+  if (info.frameCount !== frameCount) {
+    throw new RecordError('encoder-failed', `The encoder wrote ${info.frameCount} of ${frameCount} frames`);
   }
-  return info;
 }

@@ -8,9 +8,14 @@ import {
   concatList,
   framesPerChunk,
   paletteSampleFrames,
+  gifChunkFrames,
+  rawFrameBytes,
+  rawYuvMatrix,
   segmentArgs,
   vp8Bitrate,
 } from '../../src/record/ffmpeg-args.ts';
+import { i420Size, rgbaToI420 } from '../../src/record/yuv.ts';
+import { joinGifs } from '../../src/record/gif-join.ts';
 import { probeGif, probeMp4, probeMpegPs, probePng, probeWebm, verifyRecording } from '../../src/record/probe.ts';
 import { RecordError, type RecordOptions } from '../../src/record/types.ts';
 
@@ -89,11 +94,17 @@ describe('recordingFileName', () => {
 
 describe('ffmpeg command lines', () => {
   const spec = { width: 640, height: 360, fps: 30 } as const;
-  it('feeds raw RGBA of the exact size and rate', () => {
-    const args = segmentArgs({ ...spec, format: 'mp4' }, 'chunk0.rgba', 'seg00000.mp4');
-    expect(args.slice(0, 10)).toEqual(['-f', 'rawvideo', '-pix_fmt', 'rgba', '-s', '640x360', '-framerate', '30', '-i', 'chunk0.rgba']);
+  it('feeds raw I420 (video) or RGBA (GIF) of the exact size and rate', () => {
+    const args = segmentArgs({ ...spec, format: 'mp4' }, 'chunk0.raw', 'seg00000.mp4');
+    expect(args.slice(0, 10)).toEqual(['-f', 'rawvideo', '-pix_fmt', 'yuv420p', '-s', '640x360', '-framerate', '30', '-i', 'chunk0.raw']);
     expect(args).toContain('libx264');
+    expect(args.join(' ')).toContain('-colorspace bt709');
     expect(args.at(-1)).toBe('seg00000.mp4');
+    expect(segmentArgs({ ...spec, format: 'gif' }, 'c.raw', 's.gif', 'p.png').slice(0, 4)).toEqual(['-f', 'rawvideo', '-pix_fmt', 'rgba']);
+    expect(rawFrameBytes({ ...spec, format: 'mp4' })).toBe(640 * 360 * 1.5);
+    expect(rawFrameBytes({ ...spec, format: 'gif' })).toBe(640 * 360 * 4);
+    expect(rawYuvMatrix('mpg')).toBe('bt601');
+    expect(rawYuvMatrix('webm')).toBe('bt709');
   });
   it('uses MPEG-1 in a program stream, VP8 (not VP9) for WebM, a palette for GIF', () => {
     const mpg = segmentArgs({ ...spec, format: 'mpg' }, 'c.rgba', 's.mpg');
@@ -111,15 +122,16 @@ describe('ffmpeg command lines', () => {
     const args = concatArgs({ ...spec, format: 'mp4' }, 'l.txt', 'out.mp4');
     expect(args.join(' ')).toBe('-f concat -safe 0 -i l.txt -c copy -movflags +faststart -f mp4 out.mp4');
   });
-  it('bounds raw memory per chunk', () => {
+  it('cuts chunks of about a second, bounded in memory', () => {
     const budget = 96 * 1024 * 1024;
-    for (const [w, h] of [[640, 360], [1280, 720], [1920, 1080]] as const) {
-      const n = framesPerChunk(w, h);
-      expect(n * w * h * 4).toBeLessThanOrEqual(budget);
-      expect((n + 1) * w * h * 4).toBeGreaterThan(budget);
-    }
-    expect(framesPerChunk(1280, 720)).toBe(27);
-    expect(framesPerChunk(4000, 4000, 1)).toBe(1);
+    expect(framesPerChunk(640 * 360 * 1.5, 30)).toBe(30);
+    expect(framesPerChunk(1280 * 720 * 1.5, 60)).toBe(60);
+    // 1080p60 I420: 60 frames would be 187 MB; the budget allows 32.
+    const big = 1920 * 1080 * 1.5;
+    expect(framesPerChunk(big, 60)).toBe(Math.floor(budget / big));
+    expect(framesPerChunk(big, 60) * big).toBeLessThanOrEqual(budget);
+    expect(framesPerChunk(4000 * 4000 * 4, 30, 1, 1)).toBe(1);
+    expect(framesPerChunk(100, 24, 0.1)).toBe(8);
   });
   it('spreads palette samples over the whole recording', () => {
     expect(paletteSampleFrames(1)).toEqual([0]);
@@ -128,6 +140,44 @@ describe('ffmpeg command lines', () => {
     expect(s).toHaveLength(12);
     expect(s[0]).toBe(0);
     expect(s[11]).toBe(1799);
+  });
+});
+
+describe('rgbaToI420', () => {
+  const convert = (pixels: number[][], w: number, h: number, matrix: 'bt709' | 'bt601') => {
+    const rgba = new Uint8Array(pixels.flatMap(([r, g, b]) => [r, g, b, 255]));
+    const out = new Uint8Array(i420Size(w, h));
+    rgbaToI420(rgba, w, h, out, matrix);
+    return out;
+  };
+  it('maps white, black and primaries to the standard limited-range codes', () => {
+    const solid = (rgb: number[], m: 'bt709' | 'bt601') => Array.from(convert([rgb, rgb, rgb, rgb], 2, 2, m));
+    expect(solid([255, 255, 255], 'bt709')).toEqual([235, 235, 235, 235, 128, 128]);
+    expect(solid([0, 0, 0], 'bt601')).toEqual([16, 16, 16, 16, 128, 128]);
+    // BT.709 red: Y 63, Cb 102, Cr 240; BT.601 red: Y 82, Cb 90, Cr 240.
+    expect(solid([255, 0, 0], 'bt709')).toEqual([63, 63, 63, 63, 102, 240]);
+    expect(solid([255, 0, 0], 'bt601')).toEqual([82, 82, 82, 82, 90, 240]);
+  });
+  it('matches the floating-point BT.709 formulas within one code, chroma from 2x2 means', () => {
+    fc.assert(
+      fc.property(fc.array(fc.tuple(fc.nat(255), fc.nat(255), fc.nat(255)), { minLength: 24, maxLength: 24 }), (px) => {
+        const w = 6;
+        const h = 4;
+        const out = convert(px, w, h, 'bt709');
+        const Y = (r: number, g: number, b: number) => 16 + (219 * (0.2126 * r + 0.7152 * g + 0.0722 * b)) / 255;
+        px.forEach(([r, g, b], i) => expect(Math.abs(out[i] - Y(r, g, b))).toBeLessThanOrEqual(1));
+        for (let cy = 0; cy < h / 2; cy++) {
+          for (let cx = 0; cx < w / 2; cx++) {
+            const q = [0, 1, w, w + 1].map((d) => px[cy * 2 * w + cx * 2 + d]);
+            const [r, g, b] = [0, 1, 2].map((c) => q.reduce((s, p) => s + p[c], 0) / 4);
+            const cb = 128 + (224 * ((b - (0.2126 * r + 0.7152 * g + 0.0722 * b)) / 1.8556)) / 255;
+            const cr = 128 + (224 * ((r - (0.2126 * r + 0.7152 * g + 0.0722 * b)) / 1.5748)) / 255;
+            expect(Math.abs(out[w * h + cy * (w / 2) + cx] - cb)).toBeLessThanOrEqual(1.5);
+            expect(Math.abs(out[w * h + (w / 2) * (h / 2) + cy * (w / 2) + cx] - cr)).toBeLessThanOrEqual(1.5);
+          }
+        }
+      }),
+    );
   });
 });
 
@@ -231,6 +281,64 @@ describe('probeWebm', () => {
     expect(probeWebm(new Uint8Array([...header, ...segment]))).toEqual({
       container: 'webm', codec: 'vp08', width: 640, height: 360, frameCount: 3, durationSeconds: 2,
     });
+  });
+});
+
+describe('joinGifs', () => {
+  // A 2x2 GIF whose global table is `palette` (2 colours) with one frame per entry of `pixels` (the
+  // LZW payload byte distinguishes frames).
+  const gif = (palette: number[], payloads: number[], width = 2) => [
+    ...str('GIF89a'), width, 0, 2, 0, 0x80, 0, 0, ...palette,
+    0x21, 0xff, 11, ...str('NETSCAPE2.0'), 3, 1, 0, 0, 0,
+    ...payloads.flatMap((p) => [0x21, 0xf9, 4, 0, 4, 0, 0, 0, 0x2c, 0, 0, 0, 0, width, 0, 2, 0, 0, 2, 2, p, 0x01, 0]),
+    0x3b,
+  ];
+  const joined = (parts: Uint8Array[]) => {
+    const total = parts.reduce((n, p) => n + p.length, 0);
+    const out = new Uint8Array(total);
+    let o = 0;
+    for (const p of parts) {
+      out.set(p, o);
+      o += p.length;
+    }
+    return out;
+  };
+  const black = [0, 0, 0, 255, 255, 255];
+  it('splices the frames of every segment behind one header, one loop extension and one trailer', () => {
+    const a = new Uint8Array(gif(black, [0x4c, 0x4d]));
+    const b = new Uint8Array(gif(black, [0x4e]));
+    const r = joinGifs([a, b]);
+    expect(r).toMatchObject({ width: 2, height: 2, frameCount: 3 });
+    const file = joined(r.parts);
+    expect(probeGif(file)).toMatchObject({ frameCount: 3, durationSeconds: 0.12 });
+    // = segment a without its trailer + b's frame blocks + trailer.
+    expect(Array.from(file)).toEqual([...Array.from(a).slice(0, -1), ...gif(black, [0x4e]).slice(13 + 6 + 19, -1), 0x3b]);
+    expect(Array.from(file).filter((v, i, all) => v === 0x21 && all[i + 1] === 0xff)).toHaveLength(1);
+  });
+  it('gives a frame its own segment\'s colours as a local table when the global tables differ', () => {
+    const red = [255, 0, 0, 0, 0, 255];
+    const r = joinGifs([new Uint8Array(gif(black, [0x4c])), new Uint8Array(gif(red, [0x4d]))]);
+    const file = joined(r.parts);
+    expect(probeGif(file).frameCount).toBe(2);
+    // Second image descriptor: local table flag + size bits 0 (2 colours), then the red table.
+    const images = Array.from(file).flatMap((v, i) => (v === 0x2c && file[i - 8] === 0x21 ? [i] : []));
+    expect(images).toHaveLength(2);
+    expect(file[images[0] + 9]).toBe(0);
+    expect(file[images[1] + 9]).toBe(0x80);
+    expect(Array.from(file.subarray(images[1] + 10, images[1] + 16))).toEqual(red);
+  });
+  it('refuses segments of different sizes or broken bytes', () => {
+    expect(() => joinGifs([new Uint8Array(gif(black, [1])), new Uint8Array(gif(black, [1], 4))])).toThrow(/segment 1: is 4x2/);
+    expect(() => joinGifs([new Uint8Array(gif(black, [1]).slice(0, -3))])).toThrow(/segment 0/);
+  });
+  it('GIF chunks hold whole centiseconds', () => {
+    expect(gifChunkFrames(24, 24)).toBe(24);
+    expect(gifChunkFrames(27, 24)).toBe(24);
+    expect(gifChunkFrames(12, 24)).toBe(12);
+    expect(gifChunkFrames(11, 24)).toBe(6);
+    expect(gifChunkFrames(2, 24)).toBe(6);
+    expect(gifChunkFrames(13, 30)).toBe(12);
+    expect(gifChunkFrames(13, 25)).toBe(13);
   });
 });
 
