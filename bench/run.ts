@@ -4,6 +4,7 @@
 //
 // To add a suite, write bench/<topic>.ts that calls bench()/benchRecords() from ./harness.ts when
 // imported, and append one line to SUITES below. Suites may be async (browser measurements).
+import { format } from 'node:util';
 import { registry, type BenchRecord } from './harness.ts';
 
 const SUITES: Array<{ file: string; load: () => Promise<unknown> }> = [
@@ -22,6 +23,8 @@ const filterAt = args.indexOf('--filter');
 const filter = filterAt >= 0 ? args[filterAt + 1] ?? '' : '';
 // Everything but the JSON goes to stderr, so `--json` output can be piped as is.
 const log = (line: string): void => void process.stderr.write(`${line}\n`);
+// A suite that prints with console.log must not corrupt the JSON on stdout.
+if (json) console.log = (...a: unknown[]): void => log(format(...a));
 
 const records: BenchRecord[] = [];
 let failed = 0;
