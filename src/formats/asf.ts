@@ -29,7 +29,7 @@ interface Line {
 function tokenize(text: string): Line[] {
   const lines: Line[] = [];
   const n = text.length;
-  let pos = 0;
+  let pos = n > 0 && text.charCodeAt(0) === 0xfeff ? 1 : 0; // byte-order mark
   let no = 0;
   while (pos <= n) {
     no++;

@@ -99,6 +99,7 @@ describe('parseAmc on every shared clip', () => {
     const clean = parseAmc(base, asf60);
     const messy = base.replace(/ /g, '\t').replace(/\n(\d+)\n/g, '\n\n# frame $1\n$1   # frame number\n\n').trimEnd();
     expect(parseAmc(messy, asf60).data).toEqual(clean.data);
+    expect(parseAmc(`\ufeff${base}`, asf60).data).toEqual(clean.data);
     const headerless = base.slice(base.indexOf('\n1\n') + 1);
     expect(parseAmc(headerless, asf60).data).toEqual(clean.data);
   });

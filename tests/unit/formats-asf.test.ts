@@ -100,6 +100,10 @@ describe('parseAsf on CMU skeletons', () => {
     expect(asf.bones[1]).toMatchObject({ name: 'b', dof: [], axisOrder: 'YXZ', parent: 'a', id: 2 });
   });
 
+  it('skips a byte-order mark', () => {
+    expect(parseAsf(`\ufeff${base}`).bones).toHaveLength(30);
+  });
+
   it('ignores :skin and other named units', () => {
     const text = base.replace(':units', ':skin model.obj\n:units\n  time 1.0');
     expect(parseAsf(text).bones).toHaveLength(30);
