@@ -5,17 +5,16 @@
 //
 // Every number in the catalogue comes from a table row (named in each point's `src`) or from a rule
 // written down here; nothing is tuned by eye. Conventions of the output (see src/muscles/types.ts):
-// - Points are given in an OpenSim body frame of arm26 (`base`, `r_humerus`, `r_ulna_radius_hand`) or
-//   gait2392 (`pelvis`, `femur_r`, `tibia_r`, `calcn_r`): metres, X anterior, Y superior, Z right,
-//   origin at the body's proximal joint centre. `segment` names the bone the point actually rides on
-//   (arm26's `base` carries the thorax, clavicle and scapula alike).
-// - DAS4 points (deltoid, pectoralis major) are converted: DAS4 frames have X right-lateral, Y up,
-//   Z posterior, so OpenSim axes are x = -z_das, y = y_das, z = x_das. DAS4 `humerus_r` has the same
-//   origin (glenohumeral centre) as arm26 `r_humerus` (the elbow centre agrees to 1e-6 m after the axis
-//   turn), so humerus points only turn axes. Thorax, clavicle and scapula points go through DAS4's
-//   default pose into its thorax frame, then into arm26 `base` by the offset that puts DAS4's
-//   glenohumeral centre on arm26's.
-// - Right side only: the loader mirrors the left side (z -> -z).
+// - Points are given in the OpenSim body frame of their source model, metres: arm26 (`base`,
+//   `r_humerus`, `r_ulna_radius_hand`), gait2392 (`pelvis`, `femur_r`, `tibia_r`, `calcn_r`) and DAS4
+//   (`clavicle_r`, `scapula_r`, `humerus_r`, in DAS4's own axes: X right-lateral, Y up, Z posterior).
+//   These are the bodies the anatomy fit knows (src/anatomy/landmarks.ts carries each into our bone
+//   meshes; DAS4's girdle and humerus are registered onto them). `segment` names the bone a point
+//   rides on (arm26's `base` carries the thorax, clavicle and scapula alike).
+// - DAS4 thorax points go into arm26 `base`: DAS4 places arm26's rib mesh in its thorax frame by the
+//   offset-frame rotation of das4_bodies.tsv (no translation), so base = R^T thorax.
+// - Right side only: the loader mirrors the left side (z -> -z in every body frame, the convention of
+//   the anatomy's left bodies).
 import { readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -186,7 +185,6 @@ const apply = (p: BodyPose, x: V3): V3 => [
   p.o[2] + p.R[6] * x[0] + p.R[7] * x[1] + p.R[8] * x[2],
 ];
 /** DAS4 axes (X right-lateral, Y up, Z posterior) -> OpenSim axes (X anterior, Y up, Z right). */
-const dasToOs = (p: V3): V3 => [-p[2], p[1], p[0]];
 const round = (v: number, digits = 6): number => Number(v.toFixed(digits));
 const r3 = (p: V3): V3 => [round(p[0]), round(p[1]), round(p[2])];
 
@@ -221,24 +219,29 @@ const serrAnt = {
 };
 if (serrAntRow.cells[col(wrapTable, 'body')] !== 'thorax') throw new Error('serr_ant is expected on the DAS4 thorax');
 
+// DAS4 thorax -> arm26 base: the inverse of the offset-frame rotation that puts ground_ribs.vtp into
+// DAS4's thorax (body-fixed XYZ angles, OpenSim convention R = Rx Ry Rz).
+const THORAX_TO_BASE: number[] = (() => {
+  const t = readTable('das4_bodies.tsv');
+  const row = t.rows.find((r) => r.cells[col(t, 'body')] === 'thorax');
+  const m = row && /ground_ribs\.vtp[^)]*xyz_body_fixed_rot=([^)]+)\)/.exec(row.cells[col(t, 'meshes')]);
+  if (!row || !m) throw new Error('das4_bodies.tsv: expected ground_ribs.vtp on thorax with an offset-frame rotation');
+  const [a, b, c] = m[1].trim().split(/\s+/).map(Number);
+  const Rx = [1, 0, 0, 0, Math.cos(a), -Math.sin(a), 0, Math.sin(a), Math.cos(a)];
+  const Ry = [Math.cos(b), 0, Math.sin(b), 0, 1, 0, -Math.sin(b), 0, Math.cos(b)];
+  const Rz = [Math.cos(c), -Math.sin(c), 0, Math.sin(c), Math.cos(c), 0, 0, 0, 1];
+  const mul = (A: number[], B: number[]): number[] => A.map((_, i) => A[3 * Math.floor(i / 3)] * B[i % 3] + A[3 * Math.floor(i / 3) + 1] * B[3 + (i % 3)] + A[3 * Math.floor(i / 3) + 2] * B[6 + (i % 3)]);
+  const R = mul(mul(Rx, Ry), Rz);
+  return [R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8]]; // transpose
+})();
+const thoraxToBase = (p: V3): V3 => apply({ o: [0, 0, 0], R: THORAX_TO_BASE }, p);
+
 const volumeTable = readTable('lower_limb_muscle_volumes.tsv');
 function handsfieldVolume(muscle: string): { cm3: number; line: number } {
   const r = volumeTable.rows.find((row) => row.cells[col(volumeTable, 'muscle')] === muscle);
   if (!r) throw new Error(`lower_limb_muscle_volumes.tsv: no row '${muscle}'`);
   return { cm3: num(volumeTable, r, 'V_regression_cm3'), line: r.line };
 }
-
-// DAS4 thorax -> arm26 base: both OpenSim-axed after dasToOs; offset puts DAS4's glenohumeral centre
-// (humerus_r origin in the default pose) onto arm26's r_shoulder location in base.
-const ARM26_GH_IN_BASE: V3 = (() => {
-  const base = arm26Pose.get('base')!;
-  const hum = arm26Pose.get('r_humerus')!;
-  return sub(hum.o, base.o); // both frames are parallel to ground in arm26's default pose
-})();
-const DAS4_GH_OS = dasToOs(das4Pose.get('humerus_r')!.o);
-const DAS4_TO_BASE = sub(ARM26_GH_IN_BASE, DAS4_GH_OS);
-/** DAS4 sternoclavicular joint (clavicle_r origin in the default pose), in base: the clavicle and scapula turn about it. */
-const SC_IN_BASE: V3 = add(dasToOs(das4Pose.get('clavicle_r')!.o), DAS4_TO_BASE);
 
 // ---------------------------------------------------------------------------------------------
 // Points in the output frames
@@ -259,13 +262,21 @@ function arm26Point(p: PathPoint): OutPoint {
   return { body: p.body, segment, at: r3(p.at), src: `arm26 ${p.name} (${p.file}:${p.line})` };
 }
 
+/** Default-pose world position of each output point (for rest lengths), kept beside the point. */
+const restOf = new WeakMap<OutPoint, V3>();
+
 function das4Point(p: PathPoint): OutPoint {
   const src = `DAS4 ${p.name} (${p.file}:${p.line})`;
-  if (p.body === 'humerus_r') return { body: 'r_humerus', segment: 'humerus', at: r3(dasToOs(p.at)), src };
-  const seg = { thorax: 'thorax', clavicle_r: 'clavicle', scapula_r: 'scapula' }[p.body];
-  if (!seg) throw new Error(`${p.file}, line ${p.line}: unexpected DAS4 body ${p.body}`);
-  const world = apply(das4Pose.get(p.body)!, p.at);
-  return { body: 'base', segment: seg, at: r3(add(dasToOs(world), DAS4_TO_BASE)), src };
+  const world = apply(das4Pose.get(p.body)!, p.at); // DAS4 default pose, thorax frame
+  let out: OutPoint;
+  if (p.body === 'thorax') out = { body: 'base', segment: 'thorax', at: r3(thoraxToBase(p.at)), src };
+  else {
+    const seg = { clavicle_r: 'clavicle', scapula_r: 'scapula', humerus_r: 'humerus' }[p.body];
+    if (!seg) throw new Error(`${p.file}, line ${p.line}: unexpected DAS4 body ${p.body}`);
+    out = { body: p.body, segment: seg, at: r3(p.at), src };
+  }
+  restOf.set(out, world);
+  return out;
 }
 
 function gaitPoint(p: PathPoint): OutPoint {
@@ -279,6 +290,8 @@ function gaitPoint(p: PathPoint): OutPoint {
 
 /** World position in the model's default pose (for rest lengths and frame checks). */
 function restWorld(p: OutPoint): V3 {
+  const known = restOf.get(p);
+  if (known) return known;
   if (p.body === 'base' || p.body === 'r_humerus' || p.body === 'r_ulna_radius_hand') return apply(arm26Pose.get(p.body)!, p.at);
   const pose = gaitPose.get(p.body);
   if (!pose) throw new Error(`no default pose for body ${p.body}`);
@@ -288,7 +301,10 @@ function restWorld(p: OutPoint): V3 {
 /** The joints of the bone a point rides on, in that body's frame. */
 function jointsOf(p: OutPoint): OutPoint[] {
   if (p.segment === 'clavicle' || p.segment === 'scapula') {
-    return [{ body: 'base', segment: p.segment, at: r3(SC_IN_BASE), src: 'DAS4 sternoclavicular joint (das4_default_pose.tsv clavicle_r origin)' }];
+    // The girdle turns about the sternoclavicular joint: DAS4's clavicle_r origin, as a DAS4 point.
+    const sc: OutPoint = { body: 'clavicle_r', segment: 'clavicle', at: [0, 0, 0], src: 'DAS4 clavicle_r origin (sternoclavicular joint)' };
+    restOf.set(sc, das4Pose.get('clavicle_r')!.o);
+    return [sc];
   }
   if (p.segment === 'thorax') return [{ body: 'base', segment: 'thorax', at: [0, 0, 0], src: 'arm26 base origin' }];
   const table = p.body.startsWith('r_') || p.body === 'base' ? arm26Joints : gaitJoints;
@@ -450,7 +466,7 @@ fusiformMuscle(
   const names = [...das4Points.keys()].filter((m) => m.startsWith('delt_'));
   // Order: walk nearest neighbours from the origin furthest from the centroid (the medial end of the
   // scapular spine): spine -> acromion -> clavicle, so each belly's neighbours are its anatomical ones.
-  const origins = new Map(names.map((n) => [n, add(dasToOs(apply(das4Pose.get(need(das4Points, n, 'das4')[0].body)!, need(das4Points, n, 'das4')[0].at)), DAS4_TO_BASE)]));
+  const origins = new Map(names.map((n) => [n, apply(das4Pose.get(need(das4Points, n, 'das4')[0].body)!, need(das4Points, n, 'das4')[0].at)]));
   const centroid = scale([...origins.values()].reduce((s, p) => add(s, p), [0, 0, 0] as V3), 1 / names.length);
   let current = names.reduce((best, n) => (len(sub(origins.get(n)!, centroid)) > len(sub(origins.get(best)!, centroid)) ? n : best));
   const order = [current];
@@ -518,12 +534,14 @@ const ribProjections: string[] = [];
       const rho = baseRadius * (1 - t);
       const onRibs = add(s, scale(nrmU, rho));
       ribProjections.push(`${n} rib point ${k + 1}: moved ${(len(sub(onRibs, q)) * 1000).toFixed(1)} mm (line point ${e < 1 ? 'inside' : 'outside'} the ellipsoid)`);
-      return {
+      const rib: OutPoint = {
         body: 'base',
         segment: 'thorax',
-        at: r3(add(dasToOs(onRibs), DAS4_TO_BASE)),
+        at: r3(thoraxToBase(onRibs)),
         src: `${n} straight line at ${t.toFixed(3)} in DAS4's default pose, projected radially onto serr_ant (das4_wrap_objects.tsv:${serrAnt.line}) and lifted by the cone radius ${(rho * 1000).toFixed(1)} mm`,
       };
+      restOf.set(rib, onRibs);
+      return rib;
     });
     const path = [das4Point(pts[0]), ribs[0], ribs[1], das4Point(pts[1])];
     const part = n.startsWith('pect_maj_c') ? 'clavicular' : 'sternocostal';
@@ -535,8 +553,8 @@ const ribProjections: string[] = [];
       // Paper: x from the vector between the joint the muscle crosses (glenohumeral) and its parent
       // joint (sternoclavicular); a cone's cross-section is round, so this only fixes the ring phase.
       axisRef: [
-        { body: 'r_humerus', segment: 'humerus', at: [0, 0, 0], src: 'r_humerus origin (glenohumeral centre)' },
-        { body: 'base', segment: 'clavicle', at: r3(SC_IN_BASE), src: 'DAS4 sternoclavicular joint (das4_default_pose.tsv clavicle_r origin)' },
+        { body: 'humerus_r', segment: 'humerus', at: [0, 0, 0], src: 'DAS4 humerus_r origin (glenohumeral centre)' },
+        { body: 'clavicle_r', segment: 'clavicle', at: [0, 0, 0], src: 'DAS4 clavicle_r origin (sternoclavicular joint)' },
       ],
       volume_cm3: vol.cm3,
       volumeSrc: vol.src,
@@ -617,14 +635,14 @@ const catalogue = {
   generatedBy: 'scripts/build-muscles.ts from anatomy-src/tables/ (copies of /work/shared/anatomy/tables)',
   units: { length: 'm', volume: 'cm3' },
   frames:
-    'Points are in OpenSim body frames of arm26 (base, r_humerus, r_ulna_radius_hand) or gait2392 (pelvis, femur_r, tibia_r, calcn_r): X anterior, Y superior, Z right, origin at the proximal joint centre. `segment` is the bone a point rides on. Right side only; the loader mirrors the left (z -> -z).',
+    'Points are in body frames of arm26 (base, r_humerus, r_ulna_radius_hand) or gait2392 (pelvis, femur_r, tibia_r, calcn_r): X anterior, Y superior, Z right; or DAS4 (clavicle_r, scapula_r, humerus_r): DAS4 axes X right-lateral, Y up, Z posterior. Metres, origin at the body\'s proximal joint centre. `segment` is the bone a point rides on. Right side only; the loader mirrors the left (z -> -z in the body frame, as the anatomy\'s left bodies expect).',
+    restLength: 'restLength_m = polyline length through the path points in the source model\'s default pose (arm26 for the arm muscles, DAS4 for deltoid and pectoralis major, gait2392 for the lower limb).',
   rules: {
     volume: `Upper limb: F_max x l_opt / ${SPECIFIC_TENSION_N_PER_CM2} N/cm2 (the relation Rajagopal 2016 used to set F_max from volumes). Lower limb: Handsfield 2014 regression volumes (table transcribed from public code; verify against the paper before publishing).`,
     tendons: `Drawn free tendons = tendon slack length, capped at ${MAX_TENDON_SHARE_OF_PATH} x the default-pose path length (slack lengths include aponeuroses along the belly), split between the ends by each muscle's shape choice.`,
     conditionalPoints: 'gait2392 ConditionalPathPoints are kept active in every pose (they sit where the path wraps, so the path never jumps); MovingPathPoints stay at their default-pose location.',
-    das4: `DAS4 points turned to OpenSim axes (x = -z, y = y, z = x); thorax, clavicle and scapula points through DAS4's default pose into arm26 base, offset ${r3(DAS4_TO_BASE).join(' ')} m so the glenohumeral centres agree.`,
+    das4: 'DAS4 points stay in their DAS4 bodies (clavicle_r, scapula_r, humerus_r; DAS4 axes) except thorax points, which go into arm26 base by the inverse of the rib mesh offset-frame rotation (das4_bodies.tsv). Deltoid order, rib control points and DAS4 rest lengths use DAS4\'s default pose.',
     joints: 'Fusiform x axis = z x (first attachment -> joint of its bone); `joint` is, of the bone\'s joints, the one at the largest angle to the belly axis in the default pose. Where that direction runs nearly along the belly (a muscle lying along its bone, e.g. brachialis), the evaluator blends to z x (the bone\'s anterior axis), given by `xHint` (5 cm anterior of the first attachment).',
-    restLength: 'restLength_m = polyline length through the path points in the source model\'s default pose (arm26 for the upper limb, gait2392 for the lower limb).',
   },
   sources: {
     arm26: 'OpenSim Arm26 model (opensim-org/opensim-models@20a888b), CC BY 3.0: The OpenSim Development Team (Reinbolt, Seth, Habib, Hamner), adapted from a model by Kate Holzbaur; Holzbaur et al. 2005, Ann Biomed Eng 33:829.',
@@ -659,6 +677,6 @@ if (process.argv.includes('--check')) {
     }
   }
   for (const s of ribProjections) console.log(s);
-  console.log(`DAS4 -> base offset ${r3(DAS4_TO_BASE).join(' ')}; SC joint in base ${r3(SC_IN_BASE).join(' ')}`);
+  console.log(`DAS4 thorax -> base rotation ${THORAX_TO_BASE.map((v) => v.toFixed(4)).join(' ')}`);
   console.log(`${muscles.length} muscles, ${count} elements per side -> ${OUT}`);
 }

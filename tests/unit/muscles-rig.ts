@@ -1,7 +1,10 @@
 // A small rig in the source models' own frames for muscle tests that must not depend on any ASF fit:
-// arm26 (base, r_humerus, r_ulna_radius_hand) and gait2392 (pelvis, femur_r, tibia_r, calcn_r) in their
-// default poses, with joint rotations applied about the joint centres. The left side is the mirror
-// image (world z -> -z) of the right side posed with the same angles. Metres, OpenSim axes.
+// arm26 (base, r_humerus, r_ulna_radius_hand), DAS4 (clavicle_r, scapula_r, humerus_r, placed by
+// DAS4's default pose in its thorax frame, turned into arm26 base like the rib mesh) and gait2392
+// (pelvis, femur_r, tibia_r, calcn_r) in their default poses, with joint rotations applied about the
+// joint centres. The DAS4 humerus turns with the same shoulder rotation about DAS4's glenohumeral
+// centre. The left side is the mirror image (world z -> -z) of the right side posed with the same
+// angles. Metres, OpenSim world axes.
 import type { MuscleLandmark } from '../../src/muscles/types.ts';
 
 type M3 = number[]; // row-major 3x3
@@ -56,9 +59,31 @@ const TIBIA_DEFAULT: [number, number, number] = [-0.0748, 0.488, 0.0835];
 const ANKLE_IN_TIBIA: [number, number, number] = [0, -0.43, 0];
 const CALCN_IN_ANKLE: [number, number, number] = [-0.04877, -0.04195, 0.00792];
 
+// DAS4 default pose (das4_default_pose.tsv), thorax frame, and DAS4 thorax -> arm26 base (the inverse
+// of the rib mesh's offset-frame rotation, about Y by 1.57 rad).
+const DAS4: Record<string, BodyPose> = {
+  clavicle_r: { o: [0.0014, -0.0152, 0.0028], R: [0.83084, -0.36085, -0.42366, 0.08719, 0.83629, -0.54132, 0.54963, 0.41281, 0.72629] },
+  scapula_r: { o: [0.16206, -0.01244, 0.1374], R: [0.88124, -0.4218, 0.21332, 0.45427, 0.88047, -0.13568, -0.13059, 0.21647, 0.96752] },
+  humerus_r: { o: [0.16415, -0.02583, 0.08968], R: [0.83708, -0.41994, 0.35064, 0.46737, 0.88207, -0.05935, -0.28436, 0.21356, 0.93463] },
+};
+const THORAX_TO_BASE: M3 = (() => {
+  const R = axisAngle([0, 1, 0], 1.57);
+  return [R[0], R[3], R[6], R[1], R[4], R[7], R[2], R[5], R[8]];
+})();
+
 function bodyPoses(a: RigAngles): Map<string, BodyPose> {
   const out = new Map<string, BodyPose>();
   out.set('base', { o: BASE, R: I3 });
+  for (const name of ['clavicle_r', 'scapula_r'] as const) {
+    const d = DAS4[name];
+    const o = apply(THORAX_TO_BASE, d.o);
+    out.set(name, { o: [BASE[0] + o[0], BASE[1] + o[1], BASE[2] + o[2]], R: mul(THORAX_TO_BASE, d.R) });
+  }
+  {
+    const d = DAS4.humerus_r;
+    const o = apply(THORAX_TO_BASE, d.o);
+    out.set('humerus_r', { o: [BASE[0] + o[0], BASE[1] + o[1], BASE[2] + o[2]], R: mul(a.shoulder ?? I3, mul(THORAX_TO_BASE, d.R)) });
+  }
   const Rh = a.shoulder ?? I3;
   out.set('r_humerus', { o: GH, R: Rh });
   const e = apply(Rh, ELBOW_IN_HUMERUS);
