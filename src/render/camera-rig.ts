@@ -36,7 +36,7 @@ export interface Orbit {
 const TRANSITION_SECONDS = 0.6;
 const ARROW_SECONDS = 0.25;
 /** Follow smoothing time constant: the target covers 63% of the gap in this time. */
-const FOLLOW_TAU = 0.35;
+export const FOLLOW_TAU = 0.35;
 const FOLLOW_DISTANCE = 4.2;
 /** Eye height above the floor for front/side (metres): a standing person's chest. */
 const LOOK_HEIGHT = 0.95;

@@ -15,5 +15,5 @@ registerViewMode({ id: 'skeleton', label: 'Skeleton', layers: ['skeleton'], orde
 export * from './layers';
 export { FigureView } from './figure';
 export { Stage, type StageOptions } from './stage';
-export { CameraRig, CAMERA_PRESETS, isCameraPreset, type CameraPreset, type Orbit, type Subject } from './camera-rig';
+export { CameraRig, FOLLOW_TAU, CAMERA_PRESETS, isCameraPreset, type CameraPreset, type Orbit, type Subject } from './camera-rig';
 export { figureColor, FIGURE_COLORS, BACKGROUND } from './palette';

@@ -6,6 +6,7 @@
 // - projectJoint(figure, bone): where a joint appears, in CSS pixels from the canvas' top-left.
 
 import { Vector3 } from 'three';
+import { FOLLOW_TAU } from '../../render';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
 import type { PlaybackApi } from './playback';
 
@@ -18,8 +19,28 @@ export interface CapturedPixels {
   data: Uint8Array;
 }
 
+/** A run of frames at a fixed rate (the recorder's FrameSource, src/record/types.ts). */
+export interface RecordingSource {
+  readonly width: number;
+  readonly height: number;
+  readonly frameCount: number;
+  renderFrame(k: number, target: Uint8Array): void;
+  /** Puts the live view back (camera, pose, size). */
+  dispose(): void;
+}
+
+export interface RecordingSourceRequest {
+  width: number;
+  height: number;
+  /** Clip time of frame 0, seconds; frame k shows start + k / fps. */
+  start: number;
+  fps: number;
+  frameCount: number;
+}
+
 export interface CaptureApi {
   renderFrameAt(seconds: number, width: number, height: number, target: Uint8Array): void;
+  createRecordingSource(init: RecordingSourceRequest): RecordingSource;
   capturePixels(): CapturedPixels | null;
   projectJoint(figure: number, bone: number): { x: number; y: number; visible: boolean } | null;
 }
@@ -30,6 +51,62 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
     private readonly point = new Vector3();
 
     renderFrameAt(seconds: number, width: number, height: number, target: Uint8Array): void {
+      this.renderOffscreen(seconds, width, height, target);
+      this.restoreLiveView();
+    }
+
+    /**
+     * Frames for a recording. Unlike renderFrameAt per frame, the live view is restored once at the
+     * end (half the rendering), and in 'follow' the camera glides after the subject in CLIP time
+     * (the live view's smoothing, advanced by 1/fps per frame), so a recording moves as playback does.
+     */
+    createRecordingSource(init: RecordingSourceRequest): RecordingSource {
+      const stage = this.ensureStage();
+      if (!stage) throw new Error('createRecordingSource: the player is not in the document or has no size');
+      const follow = stage.rig.preset === 'follow';
+      const savedTarget = stage.controls.target.clone();
+      const savedPosition = stage.camera.position.clone();
+      const blend = 1 - Math.exp(-1 / init.fps / FOLLOW_TAU);
+      let followX = savedTarget.x;
+      let followZ = savedTarget.z;
+      let previous = -1;
+      const restore = () => {
+        stage.controls.target.copy(savedTarget);
+        stage.camera.position.copy(savedPosition);
+      };
+      return {
+        width: init.width,
+        height: init.height,
+        frameCount: init.frameCount,
+        renderFrame: (k, target) => {
+          const t = init.start + k / init.fps;
+          if (follow) {
+            this.poseAt(t);
+            const s = this.subject.position;
+            // In order: one smoothing step per frame; out of order (a retry): jump onto the subject.
+            if (k === previous + 1 && previous >= 0) {
+              followX += (s.x - followX) * blend;
+              followZ += (s.z - followZ) * blend;
+            } else if (previous >= 0 || k > 0) {
+              followX = s.x;
+              followZ = s.z;
+            }
+            previous = k;
+            stage.controls.target.set(followX, savedTarget.y, followZ);
+            stage.camera.position.set(savedPosition.x + followX - savedTarget.x, savedPosition.y, savedPosition.z + followZ - savedTarget.z);
+          }
+          this.renderOffscreen(t, init.width, init.height, target);
+          if (follow) restore();
+        },
+        dispose: () => {
+          restore();
+          this.restoreLiveView();
+          this.requestRender();
+        },
+      };
+    }
+
+    private renderOffscreen(seconds: number, width: number, height: number, target: Uint8Array): void {
       const w = Math.floor(width);
       const h = Math.floor(height);
       if (!(w > 0 && h > 0) || target.length < w * h * 4) {
@@ -37,18 +114,28 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       }
       const stage = this.ensureStage();
       if (!stage) throw new Error('renderFrameAt: the player is not in the document or has no size');
-      const renderer = stage.renderer;
-      const cssWidth = this.canvas.clientWidth;
-      const cssHeight = this.canvas.clientHeight;
-      const ratio = renderer.getPixelRatio();
+      if (!this.liveSize) {
+        this.liveSize = { width: this.canvas.clientWidth, height: this.canvas.clientHeight, ratio: stage.renderer.getPixelRatio() };
+      }
       stage.setSize(w, h, 1);
       this.poseAt(seconds);
+      stage.setFocus(this.subject.position, this.subject.radius);
       stage.render();
       this.readInto(w, h, target);
-      stage.setSize(cssWidth, cssHeight, ratio);
+    }
+
+    /** Size, pose and picture of the live view, after offscreen frames (same task: never shown). */
+    private restoreLiveView(): void {
+      const stage = this.stage;
+      const live = this.liveSize;
+      this.liveSize = null;
+      if (!stage || !live) return;
+      stage.setSize(live.width, live.height, live.ratio);
       this.poseAt(this.currentTime);
+      stage.setFocus(this.subject.position, this.subject.radius);
       stage.render();
     }
+    private liveSize: { width: number; height: number; ratio: number } | null = null;
 
     capturePixels(): CapturedPixels | null {
       if (!this.ensureStage()) return null;

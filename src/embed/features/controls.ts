@@ -41,9 +41,10 @@ function icon(name: keyof typeof ICONS): SVGSVGElement {
 
 /** m:ss.cc (or h:mm:ss.cc), tabular. */
 export function formatTime(seconds: number): string {
-  const s = Math.max(0, seconds);
-  const whole = Math.floor(s);
-  const cs = Math.floor((s - whole) * 100);
+  // Whole centiseconds first (3.4 is 339.99999 cs in binary; the epsilon keeps it 3.40).
+  const total = Math.floor(Math.max(0, seconds) * 100 + 1e-6);
+  const whole = Math.floor(total / 100);
+  const cs = total % 100;
   const h = Math.floor(whole / 3600);
   const m = Math.floor((whole % 3600) / 60);
   const sec = whole % 60;

@@ -24,6 +24,7 @@ export interface LoadEventDetail {
 }
 
 export interface LoadingApi {
+  readonly loading: boolean;
   load(input: ClipInput | ClipInput[], options?: LoadOptions): Promise<FigureInfo[]>;
   readonly figures: FigureInfo[];
   removeFigure(index: number): void;
@@ -34,6 +35,15 @@ export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
   abstract class Loading extends Base implements LoadingApi {
     static override get observedAttributes(): string[] {
       return [...super.observedAttributes, 'asf', 'amc', 'frame-rate'];
+    }
+
+    private pendingLoads = 0;
+    private statusElement: HTMLDivElement | null = null;
+    private statusTimer = 0;
+
+    /** True while a load() is fetching or parsing. */
+    get loading(): boolean {
+      return this.pendingLoads > 0;
     }
 
     /** Increments per replacing load: an older replacing load that finishes late is dropped. */
@@ -55,14 +65,17 @@ export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       const generation = add ? this.replaceGeneration : ++this.replaceGeneration;
       const frameRate = options.frameRate ?? this.attributeFrameRate();
       let clips;
+      this.setPending(+1);
       try {
         if (inputs.length === 0) throw new Error('load() was given no clips');
         clips = await Promise.all(inputs.map((i) => loadClip({ frameRate, ...i })));
       } catch (error) {
+        this.setPending(-1);
         const detail = toErrorDetail(error);
         this.dispatchEvent(new CustomEvent<SinewErrorDetail>('error', { detail, bubbles: true, composed: true }));
         throw error;
       }
+      this.setPending(-1);
       if (generation !== this.replaceGeneration) {
         throw new DOMException('A newer load() replaced this one', 'AbortError');
       }
@@ -125,6 +138,23 @@ export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
         // The error event already reports failures; attribute loads have no caller to reject to.
         this.load({ asf, amc }).catch(() => {});
       });
+    }
+
+    /** A small "Loading…" pill, shown only when a load takes long enough to notice (150 ms). */
+    private setPending(delta: number): void {
+      this.pendingLoads += delta;
+      if (!this.statusElement) {
+        this.statusElement = document.createElement('div');
+        this.statusElement.className = 'status';
+        this.statusElement.setAttribute('part', 'status');
+        this.statusElement.setAttribute('role', 'status');
+        this.statusElement.textContent = 'Loading motion…';
+        this.overlay.append(this.statusElement);
+      }
+      const status = this.statusElement;
+      clearTimeout(this.statusTimer);
+      if (this.pendingLoads > 0) this.statusTimer = window.setTimeout(() => (status.dataset.show = 'true'), 150);
+      else status.dataset.show = 'false';
     }
 
     private attributeFrameRate(): number {

@@ -177,8 +177,13 @@ export function PlaybackFeature<T extends PlayerConstructor<SinewPlayerBase>>(Ba
       return more || playing;
     }
 
+    /** timeupdate fires every frame while playing: one Event object, re-dispatched (allowed once a
+     * dispatch has finished), keeps the frame path allocation-free. */
+    private readonly timeupdateEvent = new Event('timeupdate', { bubbles: true, composed: true });
+
     private emit(type: string): void {
-      this.dispatchEvent(new Event(type, { bubbles: true, composed: true }));
+      if (type === 'timeupdate') this.dispatchEvent(this.timeupdateEvent);
+      else this.dispatchEvent(new Event(type, { bubbles: true, composed: true }));
     }
   }
   return Playback;
