@@ -45,6 +45,49 @@ import {
   type MuscleSystem,
 } from './types.ts';
 
+// Imported constants copied into module constants: the per-vertex loops must not go through an
+// import binding (module namespace getters under the Node test and CLI loaders).
+const TENDON_RINGS_ = TENDON_RINGS;
+const TENDON_SIDES_ = TENDON_SIDES;
+const CONE_SIDES_ = CONE_SIDES;
+const CONE_RINGS_PER_SEGMENT_ = CONE_RINGS_PER_SEGMENT;
+const MITRE_MAX_STRETCH_ = MITRE_MAX_STRETCH;
+const ELEMENT_INT_STRIDE_ = ELEMENT_INT_STRIDE;
+const ELEMENT_FLOAT_STRIDE_ = ELEMENT_FLOAT_STRIDE;
+const METRIC_STRIDE_ = METRIC_STRIDE;
+const RANGE_STRIDE_ = RANGE_STRIDE;
+const EF_RATIO = EF.ratio;
+const EF_REST_BELLY = EF.restBelly;
+const EF_REST_LENGTH = EF.restLength;
+const EF_TENDON0 = EF.tendon0;
+const EF_TENDON1 = EF.tendon1;
+const EF_TENDON_RADIUS = EF.tendonRadius;
+const EF_VOLUME = EF.volume;
+const EI_MODEL = EI.model;
+const EI_NEXT = EI.next;
+const EI_PATH_COUNT = EI.pathCount;
+const EI_PATH_START = EI.pathStart;
+const EI_PREV = EI.prev;
+const EI_REF0 = EI.ref0;
+const EI_REF1 = EI.ref1;
+const MX_A = MX.a;
+const MX_B = MX.b;
+const MX_BELLY_LENGTH = MX.bellyLength;
+const MX_C = MX.c;
+const MX_CLAMPED = MX.clamped;
+const MX_PATH_LENGTH = MX.pathLength;
+const MX_STRAIN = MX.strain;
+const MX_VOLUME = MX.volume;
+const RG_BELLY_INDEX_COUNT = RG.bellyIndexCount;
+const RG_BELLY_INDEX_START = RG.bellyIndexStart;
+const RG_BELLY_VERTEX_COUNT = RG.bellyVertexCount;
+const RG_BELLY_VERTEX_START = RG.bellyVertexStart;
+const RG_RINGS = RG.rings;
+const RG_TENDON0_VERTEX_COUNT = RG.tendon0VertexCount;
+const RG_TENDON0_VERTEX_START = RG.tendon0VertexStart;
+const RG_TENDON1_VERTEX_COUNT = RG.tendon1VertexCount;
+const RG_TENDON1_VERTEX_START = RG.tendon1VertexStart;
+
 /** The belly never gets shorter than this share of its rest length (tendons give way instead). */
 export const BELLY_MIN_SHARE = 0.3;
 /**
@@ -75,7 +118,7 @@ export function createMuscleFrame(system: MuscleSystem): MuscleFrame {
   return {
     positions: new Float32Array(system.layout.vertexCount * 3),
     normals: new Float32Array(system.layout.vertexCount * 3),
-    metrics: new Float32Array(system.elements.length * METRIC_STRIDE),
+    metrics: new Float32Array(system.elements.length * METRIC_STRIDE_),
   };
 }
 
@@ -95,35 +138,35 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
   const S = new Float64Array(system.maxPathPoints);
   const frame = new Float64Array(12); // x, y, z axes, then a spare vector
   const tmp = new Float64Array(6);
-  const cordPts = new Float64Array(TENDON_RINGS * 3);
+  const cordPts = new Float64Array(TENDON_RINGS_ * 3);
   // Cone rings: centre, tangent, stretch dir, radius, stretch, arc length per ring.
   let maxRings = 0;
-  for (let e = 0; e < n; e++) maxRings = Math.max(maxRings, ranges[e * RANGE_STRIDE + RG.rings]);
+  for (let e = 0; e < n; e++) maxRings = Math.max(maxRings, ranges[e * RANGE_STRIDE_ + RG_RINGS]);
   const ringC = new Float64Array(maxRings * 3);
   const ringT = new Float64Array(maxRings * 3);
   const ringU = new Float64Array(maxRings * 3);
   const ringR = new Float64Array(maxRings);
   const ringK = new Float64Array(maxRings);
-  const coneD = new Float64Array((maxRings * CONE_SIDES + 2) * 3);
-  const coneC = new Float64Array((maxRings * CONE_SIDES + 2) * 3);
-  const cosT = new Float64Array(TENDON_SIDES);
-  const sinT = new Float64Array(TENDON_SIDES);
-  const cosC = new Float64Array(CONE_SIDES);
-  const sinC = new Float64Array(CONE_SIDES);
-  for (let j = 0; j < TENDON_SIDES; j++) {
-    cosT[j] = Math.cos((2 * Math.PI * j) / TENDON_SIDES);
-    sinT[j] = Math.sin((2 * Math.PI * j) / TENDON_SIDES);
+  const coneD = new Float64Array((maxRings * CONE_SIDES_ + 2) * 3);
+  const coneC = new Float64Array((maxRings * CONE_SIDES_ + 2) * 3);
+  const cosT = new Float64Array(TENDON_SIDES_);
+  const sinT = new Float64Array(TENDON_SIDES_);
+  const cosC = new Float64Array(CONE_SIDES_);
+  const sinC = new Float64Array(CONE_SIDES_);
+  for (let j = 0; j < TENDON_SIDES_; j++) {
+    cosT[j] = Math.cos((2 * Math.PI * j) / TENDON_SIDES_);
+    sinT[j] = Math.sin((2 * Math.PI * j) / TENDON_SIDES_);
   }
-  for (let j = 0; j < CONE_SIDES; j++) {
-    cosC[j] = Math.cos((2 * Math.PI * j) / CONE_SIDES);
-    sinC[j] = Math.sin((2 * Math.PI * j) / CONE_SIDES);
+  for (let j = 0; j < CONE_SIDES_; j++) {
+    cosC[j] = Math.cos((2 * Math.PI * j) / CONE_SIDES_);
+    sinC[j] = Math.sin((2 * Math.PI * j) / CONE_SIDES_);
   }
 
   /** Gathers element e's path into P and its cumulative arc lengths into S; returns the length. */
   function gather(world: ArrayLike<number>, e: number): number {
-    const io = e * ELEMENT_INT_STRIDE;
-    const start = EIa[io + EI.pathStart];
-    const count = EIa[io + EI.pathCount];
+    const io = e * ELEMENT_INT_STRIDE_;
+    const start = EIa[io + EI_PATH_START];
+    const count = EIa[io + EI_PATH_COUNT];
     let s = 0;
     for (let k = 0; k < count; k++) {
       const w = 3 * pathLandmarks[start + k];
@@ -222,9 +265,9 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
   }
 
   function fusiformX(world: ArrayLike<number>, e: number): void {
-    const io = e * ELEMENT_INT_STRIDE;
-    const r0 = EIa[io + EI.ref0];
-    const r1 = EIa[io + EI.ref1];
+    const io = e * ELEMENT_INT_STRIDE_;
+    const r0 = EIa[io + EI_REF0];
+    const r1 = EIa[io + EI_REF1];
     const s0 = r0 >= 0 ? crossZ(world[3 * r0] - P[0], world[3 * r0 + 1] - P[1], world[3 * r0 + 2] - P[2], 0) : 0;
     if (s0 >= BLEND_HI) {
       frame[0] = tmp[0];
@@ -265,15 +308,15 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
   }
 
   function multiBellyX(world: ArrayLike<number>, e: number, count: number): void {
-    const io = e * ELEMENT_INT_STRIDE;
-    const prev = EIa[io + EI.prev];
-    const next = EIa[io + EI.next];
+    const io = e * ELEMENT_INT_STRIDE_;
+    const prev = EIa[io + EI_PREV];
+    const next = EIa[io + EI_NEXT];
     const ix = P[3 * count - 3];
     const iy = P[3 * count - 2];
     const iz = P[3 * count - 1];
     let ux: number, uy: number, uz: number, vx: number, vy: number, vz: number;
     if (prev >= 0) {
-      const w = 3 * pathLandmarks[EIa[prev * ELEMENT_INT_STRIDE + EI.pathStart]];
+      const w = 3 * pathLandmarks[EIa[prev * ELEMENT_INT_STRIDE_ + EI_PATH_START]];
       ux = ix - world[w];
       uy = iy - world[w + 1];
       uz = iz - world[w + 2];
@@ -283,7 +326,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
       uz = frame[8];
     }
     if (next >= 0) {
-      const w = 3 * pathLandmarks[EIa[next * ELEMENT_INT_STRIDE + EI.pathStart]];
+      const w = 3 * pathLandmarks[EIa[next * ELEMENT_INT_STRIDE_ + EI_PATH_START]];
       vx = ix - world[w];
       vy = iy - world[w + 1];
       vz = iz - world[w + 2];
@@ -315,8 +358,8 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     const yx = frame[3], yy = frame[4], yz = frame[5];
     const zx = frame[6], zy = frame[7], zz = frame[8];
     const iA = 1 / A, iB = 1 / B, iC = 1 / C;
-    let w = 3 * ranges[e * RANGE_STRIDE + RG.bellyVertexStart];
-    const count = ranges[e * RANGE_STRIDE + RG.bellyVertexCount];
+    let w = 3 * ranges[e * RANGE_STRIDE_ + RG_BELLY_VERTEX_START];
+    const count = ranges[e * RANGE_STRIDE_ + RG_BELLY_VERTEX_COUNT];
     for (let v = 0; v < count; v++) {
       const ux = unit[3 * v];
       const uy = unit[3 * v + 1];
@@ -348,24 +391,24 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
   function writeCord(out: MuscleFrame, vertexStart: number, count: number, sa: number, sb: number, radius: number, fromEnd: boolean): void {
     const minLength = radius;
     if (sb - sa >= minLength) {
-      for (let k = 0; k < TENDON_RINGS; k++) pointAt(count, sa + ((sb - sa) * k) / (TENDON_RINGS - 1), cordPts, 3 * k);
+      for (let k = 0; k < TENDON_RINGS_; k++) pointAt(count, sa + ((sb - sa) * k) / (TENDON_RINGS_ - 1), cordPts, 3 * k);
     } else {
       // Along the belly axis, away from (origin cord) or into (insertion cord) the belly.
       pointAt(count, fromEnd ? sb : sa, cordPts, 0);
       const sx = cordPts[0], sy = cordPts[1], sz = cordPts[2];
-      for (let k = 0; k < TENDON_RINGS; k++) {
-        const t = ((fromEnd ? k - (TENDON_RINGS - 1) : k) * minLength) / (TENDON_RINGS - 1);
+      for (let k = 0; k < TENDON_RINGS_; k++) {
+        const t = ((fromEnd ? k - (TENDON_RINGS_ - 1) : k) * minLength) / (TENDON_RINGS_ - 1);
         cordPts[3 * k] = sx + frame[6] * t;
         cordPts[3 * k + 1] = sy + frame[7] * t;
         cordPts[3 * k + 2] = sz + frame[8] * t;
       }
     }
-    writeTube(out, vertexStart, cordPts, TENDON_RINGS, radius);
+    writeTube(out, vertexStart, cordPts, TENDON_RINGS_, radius);
   }
 
   /** Constant-radius capped tube through `pts` (mitred rings), phase from the belly's x axis. */
   function writeTube(out: MuscleFrame, vertexStart: number, pts: Float64Array, rings: number, radius: number): void {
-    const sides = TENDON_SIDES;
+    const sides = TENDON_SIDES_;
     const pos = out.positions;
     const nor = out.normals;
     let w = 3 * vertexStart;
@@ -397,7 +440,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
         if (l > 1e-9) {
           tx /= l; ty /= l; tz /= l;
           const cosHalf = tx * tmp[0] + ty * tmp[1] + tz * tmp[2];
-          stretch = Math.min(MITRE_MAX_STRETCH, 1 / Math.max(cosHalf, 1e-6));
+          stretch = Math.min(MITRE_MAX_STRETCH_, 1 / Math.max(cosHalf, 1e-6));
           ux = tmp[3] - tmp[0]; uy = tmp[4] - tmp[1]; uz = tmp[5] - tmp[2];
           const ul = len3(ux, uy, uz);
           if (ul > 1e-9) { ux /= ul; uy /= ul; uz /= ul; } else stretch = 1;
@@ -463,17 +506,17 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
   }
 
   function bellyElement(world: ArrayLike<number>, e: number, out: MuscleFrame, model: number): void {
-    const io = e * ELEMENT_INT_STRIDE;
-    const fo = e * ELEMENT_FLOAT_STRIDE;
-    const mo = e * METRIC_STRIDE;
-    const count = EIa[io + EI.pathCount];
+    const io = e * ELEMENT_INT_STRIDE_;
+    const fo = e * ELEMENT_FLOAT_STRIDE_;
+    const mo = e * METRIC_STRIDE_;
+    const count = EIa[io + EI_PATH_COUNT];
     const L = gather(world, e);
-    const v = EFa[fo + EF.volume];
-    const r = EFa[fo + EF.ratio];
-    let t0 = EFa[fo + EF.tendon0];
-    let t1 = EFa[fo + EF.tendon1];
+    const v = EFa[fo + EF_VOLUME];
+    const r = EFa[fo + EF_RATIO];
+    let t0 = EFa[fo + EF_TENDON0];
+    let t1 = EFa[fo + EF_TENDON1];
     let belly = L - t0 - t1;
-    const minBelly = BELLY_MIN_SHARE * EFa[fo + EF.restBelly];
+    const minBelly = BELLY_MIN_SHARE * EFa[fo + EF_REST_BELLY];
     let clamped = 0;
     if (belly < minBelly) {
       // Tendons do not stretch in the paper's model; only an impossible pose gets here. Keep the
@@ -513,39 +556,39 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     const cx = (b0x + b1x) / 2, cy = (b0y + b1y) / 2, cz = (b0z + b1z) / 2;
     writeEllipsoid(out, e, cx, cy, cz, a, b, c);
 
-    const ro = e * RANGE_STRIDE;
-    const radius = EFa[fo + EF.tendonRadius];
-    if (ranges[ro + RG.tendon0VertexCount] > 0) writeCord(out, ranges[ro + RG.tendon0VertexStart], count, 0, t0, radius, false);
-    if (ranges[ro + RG.tendon1VertexCount] > 0) writeCord(out, ranges[ro + RG.tendon1VertexStart], count, L - t1, L, radius, true);
+    const ro = e * RANGE_STRIDE_;
+    const radius = EFa[fo + EF_TENDON_RADIUS];
+    if (ranges[ro + RG_TENDON0_VERTEX_COUNT] > 0) writeCord(out, ranges[ro + RG_TENDON0_VERTEX_START], count, 0, t0, radius, false);
+    if (ranges[ro + RG_TENDON1_VERTEX_COUNT] > 0) writeCord(out, ranges[ro + RG_TENDON1_VERTEX_START], count, L - t1, L, radius, true);
 
     const m = out.metrics;
-    m[mo + MX.pathLength] = L;
-    m[mo + MX.bellyLength] = belly;
-    m[mo + MX.a] = a;
-    m[mo + MX.b] = b;
-    m[mo + MX.c] = c;
-    m[mo + MX.strain] = L / EFa[fo + EF.restLength] - 1;
-    m[mo + MX.clamped] = clamped;
+    m[mo + MX_PATH_LENGTH] = L;
+    m[mo + MX_BELLY_LENGTH] = belly;
+    m[mo + MX_A] = a;
+    m[mo + MX_B] = b;
+    m[mo + MX_C] = c;
+    m[mo + MX_STRAIN] = L / EFa[fo + EF_REST_LENGTH] - 1;
+    m[mo + MX_CLAMPED] = clamped;
   }
 
   function coneElement(world: ArrayLike<number>, e: number, out: MuscleFrame): void {
-    const io = e * ELEMENT_INT_STRIDE;
-    const fo = e * ELEMENT_FLOAT_STRIDE;
-    const mo = e * METRIC_STRIDE;
-    const ro = e * RANGE_STRIDE;
-    const count = EIa[io + EI.pathCount];
+    const io = e * ELEMENT_INT_STRIDE_;
+    const fo = e * ELEMENT_FLOAT_STRIDE_;
+    const mo = e * METRIC_STRIDE_;
+    const ro = e * RANGE_STRIDE_;
+    const count = EIa[io + EI_PATH_COUNT];
     const pathLength = gather(world, e);
     // A chain whose points all coincide (broken input) still gets a finite, closed mesh.
-    const L = Math.max(pathLength, 1e-3 * EFa[fo + EF.restLength]);
-    const v = EFa[fo + EF.volume];
+    const L = Math.max(pathLength, 1e-3 * EFa[fo + EF_REST_LENGTH]);
+    const v = EFa[fo + EF_VOLUME];
     const r0 = Math.sqrt((3 * v) / (L * Math.PI));
     const segments = count - 1;
-    const rings = ranges[ro + RG.rings];
+    const rings = ranges[ro + RG_RINGS];
 
     // Axis reference for the ring phase: from joint a to joint b (paper: the joint the muscle crosses
     // and its parent joint).
-    const a = EIa[io + EI.ref0];
-    const bq = EIa[io + EI.ref1];
+    const a = EIa[io + EI_REF0];
+    const bq = EIa[io + EI_REF1];
     let refx = world[3 * bq] - world[3 * a];
     let refy = world[3 * bq + 1] - world[3 * a + 1];
     let refz = world[3 * bq + 2] - world[3 * a + 2];
@@ -558,9 +601,9 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     for (let k = 0; k < segments; k++) {
       dirBetween(P, k, k + 1, tmp, 0);
       const first = k === 0 ? 0 : 1;
-      for (let j = first; j <= CONE_RINGS_PER_SEGMENT; j++) {
-        if (k === segments - 1 && j === CONE_RINGS_PER_SEGMENT) break; // the apex
-        const t = j / CONE_RINGS_PER_SEGMENT;
+      for (let j = first; j <= CONE_RINGS_PER_SEGMENT_; j++) {
+        if (k === segments - 1 && j === CONE_RINGS_PER_SEGMENT_) break; // the apex
+        const t = j / CONE_RINGS_PER_SEGMENT_;
         const s = S[k] + (S[k + 1] - S[k]) * t;
         const o = 3 * ring;
         ringC[o] = P[3 * k] + (P[3 * k + 3] - P[3 * k]) * t;
@@ -573,7 +616,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
         ringU[o] = 0;
         ringU[o + 1] = 0;
         ringU[o + 2] = 0;
-        if (j === CONE_RINGS_PER_SEGMENT) {
+        if (j === CONE_RINGS_PER_SEGMENT_) {
           // ring at an interior control point: mitre between this segment and the next
           dirBetween(P, k + 1, k + 2, tmp, 3);
           let tx = tmp[0] + tmp[3], ty = tmp[1] + tmp[4], tz = tmp[2] + tmp[5];
@@ -588,7 +631,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
             const ul = len3(ux, uy, uz);
             if (ul > 1e-9) {
               ux /= ul; uy /= ul; uz /= ul;
-              ringK[ring] = Math.min(MITRE_MAX_STRETCH, 1 / Math.max(cosHalf, 1e-6));
+              ringK[ring] = Math.min(MITRE_MAX_STRETCH_, 1 / Math.max(cosHalf, 1e-6));
               ringU[o] = ux;
               ringU[o + 1] = uy;
               ringU[o + 2] = uz;
@@ -605,8 +648,8 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     const taper = r0 / L;
     const pos = out.positions;
     const nor = out.normals;
-    const vStart = ranges[ro + RG.bellyVertexStart];
-    const vCount = ranges[ro + RG.bellyVertexCount];
+    const vStart = ranges[ro + RG_BELLY_VERTEX_START];
+    const vCount = ranges[ro + RG_BELLY_VERTEX_COUNT];
     let w = 0;
     // base cap centre
     coneC[0] = P[0];
@@ -635,7 +678,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
       const k = ringK[q];
       const ux = ringU[o], uy = ringU[o + 1], uz = ringU[o + 2];
       const rad = ringR[q];
-      for (let j = 0; j < CONE_SIDES; j++) {
+      for (let j = 0; j < CONE_SIDES_; j++) {
         const ex = cosC[j] * rx + sinC[j] * qx;
         const ey = cosC[j] * ry + sinC[j] * qy;
         const ez = cosC[j] * rz + sinC[j] * qz;
@@ -667,48 +710,53 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     nor[3 * vStart + w + 1] = tmp[1];
     nor[3 * vStart + w + 2] = tmp[2];
 
-    // V(s) = k0 + k1 s + k2 s^2 + k3 s^3 over the triangles, with p = (c - origin) + s d.
+    // V(s) over the triangles with p = c + s d. It is a cubic in s, and its constant and linear terms
+    // vanish: at s = 0 every triangle collapses onto a ring centre line, and the linear term sums the
+    // offsets around each full ring, which cancel. So V(s) = k2 s^2 + k3 s^3 with
+    // k3 = sum det(d_a, d_b, d_c) (non-zero only where rings tilt against each other, at bends) and
+    // k2 = V(1) - k3; two determinants per triangle.
     const idx = layout.indices;
-    const iStart = ranges[ro + RG.bellyIndexStart];
-    const iEnd = iStart + ranges[ro + RG.bellyIndexCount];
+    const iStart = ranges[ro + RG_BELLY_INDEX_START];
+    const iEnd = iStart + ranges[ro + RG_BELLY_INDEX_COUNT];
     const ox = P[0], oy = P[1], oz = P[2];
-    let k0 = 0, k1 = 0, k2 = 0, k3 = 0;
+    let v1 = 0;
+    let k3 = 0;
     for (let t = iStart; t < iEnd; t += 3) {
       const ia = 3 * (idx[t] - vStart);
       const ib = 3 * (idx[t + 1] - vStart);
       const ic = 3 * (idx[t + 2] - vStart);
-      const ax = coneC[ia] - ox, ay = coneC[ia + 1] - oy, az = coneC[ia + 2] - oz;
-      const bx = coneC[ib] - ox, by = coneC[ib + 1] - oy, bz = coneC[ib + 2] - oz;
-      const cx = coneC[ic] - ox, cy = coneC[ic + 1] - oy, cz = coneC[ic + 2] - oz;
       const dax = coneD[ia], day = coneD[ia + 1], daz = coneD[ia + 2];
       const dbx = coneD[ib], dby = coneD[ib + 1], dbz = coneD[ib + 2];
       const dcx = coneD[ic], dcy = coneD[ic + 1], dcz = coneD[ic + 2];
-      k0 += det(ax, ay, az, bx, by, bz, cx, cy, cz);
-      k1 += det(dax, day, daz, bx, by, bz, cx, cy, cz) + det(ax, ay, az, dbx, dby, dbz, cx, cy, cz) + det(ax, ay, az, bx, by, bz, dcx, dcy, dcz);
-      k2 += det(dax, day, daz, dbx, dby, dbz, cx, cy, cz) + det(dax, day, daz, bx, by, bz, dcx, dcy, dcz) + det(ax, ay, az, dbx, dby, dbz, dcx, dcy, dcz);
-      k3 += det(dax, day, daz, dbx, dby, dbz, dcx, dcy, dcz);
+      const ax = coneC[ia] - ox + dax, ay = coneC[ia + 1] - oy + day, az = coneC[ia + 2] - oz + daz;
+      const bx = coneC[ib] - ox + dbx, by = coneC[ib + 1] - oy + dby, bz = coneC[ib + 2] - oz + dbz;
+      const cx = coneC[ic] - ox + dcx, cy = coneC[ic + 1] - oy + dcy, cz = coneC[ic + 2] - oz + dcz;
+      v1 += ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
+      k3 += dax * (dby * dcz - dbz * dcy) - day * (dbx * dcz - dbz * dcx) + daz * (dbx * dcy - dby * dcx);
     }
+    const k2 = v1 - k3;
     const target = 6 * v;
-    let s = 1;
-    for (let it = 0; it < 8; it++) {
-      const f = k0 + s * (k1 + s * (k2 + s * k3)) - target;
-      const df = k1 + s * (2 * k2 + 3 * s * k3);
-      if (df <= 0) break;
+    // Newton from s = sqrt(target / k2) (exact for a straight chain, where k3 = 0).
+    let s = k2 > 0 ? Math.sqrt(target / k2) : 1;
+    for (let it = 0; it < 6; it++) {
+      const f = s * s * (k2 + s * k3) - target;
+      const df = s * (2 * k2 + 3 * s * k3);
+      if (!(df > 0)) break;
       const step = f / df;
       s -= step;
       if (s <= 0) s = 1e-3;
-      if (Math.abs(step) < 1e-12) break;
+      if (Math.abs(step) < 1e-12 * s) break;
     }
     for (let q = 0, pw = 3 * vStart; q < vCount * 3; q++, pw++) pos[pw] = coneC[q] + s * coneD[q];
 
     const m = out.metrics;
-    m[mo + MX.pathLength] = pathLength;
-    m[mo + MX.bellyLength] = pathLength;
-    m[mo + MX.a] = r0;
-    m[mo + MX.b] = r0;
-    m[mo + MX.c] = pathLength / 2;
-    m[mo + MX.strain] = pathLength / EFa[fo + EF.restLength] - 1;
-    m[mo + MX.clamped] = 0;
+    m[mo + MX_PATH_LENGTH] = pathLength;
+    m[mo + MX_BELLY_LENGTH] = pathLength;
+    m[mo + MX_A] = r0;
+    m[mo + MX_B] = r0;
+    m[mo + MX_C] = pathLength / 2;
+    m[mo + MX_STRAIN] = pathLength / EFa[fo + EF_REST_LENGTH] - 1;
+    m[mo + MX_CLAMPED] = 0;
   }
 
   function evaluate(world: ArrayLike<number>, out: MuscleFrame, options?: EvaluateOptions): MuscleFrame {
@@ -716,7 +764,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
       throw new RangeError(`muscle evaluate: world has ${world.length} values, expected ${system.landmarks.length * 3} (3 per landmark)`);
     }
     for (let e = 0; e < n; e++) {
-      const model = EIa[e * ELEMENT_INT_STRIDE + EI.model];
+      const model = EIa[e * ELEMENT_INT_STRIDE_ + EI_MODEL];
       if (model === FUSIFORM || model === MULTI_BELLY) bellyElement(world, e, out, model);
       else coneElement(world, e, out);
     }
@@ -724,12 +772,12 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     if (options?.measureVolume) {
       const pos = out.positions;
       for (let e = 0; e < n; e++) {
-        const ro = e * RANGE_STRIDE;
-        const c = 3 * ranges[ro + RG.bellyVertexStart];
-        m[e * METRIC_STRIDE + MX.volume] = signedVolume(pos, layout.indices, ranges[ro + RG.bellyIndexStart], ranges[ro + RG.bellyIndexCount], pos[c], pos[c + 1], pos[c + 2]);
+        const ro = e * RANGE_STRIDE_;
+        const c = 3 * ranges[ro + RG_BELLY_VERTEX_START];
+        m[e * METRIC_STRIDE_ + MX_VOLUME] = signedVolume(pos, layout.indices, ranges[ro + RG_BELLY_INDEX_START], ranges[ro + RG_BELLY_INDEX_COUNT], pos[c], pos[c + 1], pos[c + 2]);
       }
     } else {
-      for (let e = 0; e < n; e++) m[e * METRIC_STRIDE + MX.volume] = Number.NaN;
+      for (let e = 0; e < n; e++) m[e * METRIC_STRIDE_ + MX_VOLUME] = Number.NaN;
     }
     return out;
   }
@@ -740,8 +788,4 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
 /** sqrt(x^2 + y^2 + z^2); Math.hypot is several times slower in V8 and this runs per vertex. */
 function len3(x: number, y: number, z: number): number {
   return Math.sqrt(x * x + y * y + z * z);
-}
-
-function det(ax: number, ay: number, az: number, bx: number, by: number, bz: number, cx: number, cy: number, cz: number): number {
-  return ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
 }
