@@ -107,6 +107,11 @@ export interface AnatomySegment {
   twist?: TwistSpec;
   /** digits: the bone the pivot point rides on (e.g. 'rhand'). radius: the twist bone ('rwrist'). */
   anchorBone?: string;
+  /**
+   * spine: where each chain bone's rotation is reached, bottom to top, by model height (y in the
+   * segment frame, metres); between knots rotations blend (see pose.ts).
+   */
+  knots?: Array<{ bone: string; level: string; y: number }>;
 }
 
 export interface AnatomyBody {
