@@ -19,7 +19,7 @@ import type { Pose, Skeleton, Units } from './types.ts';
 
 // Local copies: when a toolchain emits CommonJS (tsx does for Node scripts), each call through an
 // imported binding is a property-getter call, which is measurable in this per-bone loop.
-const { matrixToQuat, mul3, mul3T, quatToMatrix, rotateLeft, setIdentity, slerp } = rotation;
+const { matrixToQuat, mul3, mul3T, quatToMatrix, rotateLeft, setIdentity } = rotation;
 
 const INCH_IN_METRES = 0.0254;
 
@@ -356,7 +356,7 @@ export function computePoseAtTime(skeleton: Skeleton, motion: AmcData, seconds: 
   const last = motion.frameCount - 1;
   if (!(t > 0) || last <= 0) return computePose(skeleton, motion, 0, out);
   if (t >= last) return computePose(skeleton, motion, last, out);
-  const f0 = Math.floor(t);
+  const f0 = t | 0; // int32 (t < frameCount): a float64 here would be boxed when passed on
   const alpha = t - f0;
   // seconds * rate can land a hair below an integer (e.g. 0.1 * 120 = 11.999...): snap to the frame.
   if (alpha < 1e-9) return computePose(skeleton, motion, f0, out);
@@ -373,10 +373,30 @@ export function computePoseAtTime(skeleton: Skeleton, motion: AmcData, seconds: 
   const beta = 1 - alpha;
   for (let i = 0; i < rig.n; i++) {
     if (rotates[i] === 1) {
-      matrixToQuat(local, 9 * i, quatA, 4 * i);
-      matrixToQuat(local2, 9 * i, quatB, 4 * i);
-      slerp(quatA, 4 * i, quatB, 4 * i, alpha, quatA, 4 * i);
-      quatToMatrix(quatA, 4 * i, local, 9 * i);
+      const q = 4 * i;
+      matrixToQuat(local, 9 * i, quatA, q);
+      matrixToQuat(local2, 9 * i, quatB, q);
+      // slerp (as rotation.ts's slerp), written out here: passing the double `alpha` to a call that
+      // is not inlined boxes it, i.e. allocates per bone.
+      const ax = quatA[q]!, ay = quatA[q + 1]!, az = quatA[q + 2]!, aw = quatA[q + 3]!;
+      let bx = quatB[q]!, by = quatB[q + 1]!, bz = quatB[q + 2]!, bw = quatB[q + 3]!;
+      let cos = ax * bx + ay * by + az * bz + aw * bw;
+      if (cos < 0) {
+        // q and -q are the same rotation: take the shorter arc.
+        cos = -cos; bx = -bx; by = -by; bz = -bz; bw = -bw;
+      }
+      let wa = beta;
+      let wb = alpha;
+      if (cos < 0.9999995) {
+        const theta = Math.acos(cos);
+        const sin = Math.sin(theta);
+        wa = Math.sin(beta * theta) / sin;
+        wb = Math.sin(alpha * theta) / sin;
+      }
+      const x = wa * ax + wb * bx, y = wa * ay + wb * by, z = wa * az + wb * bz, w = wa * aw + wb * bw;
+      const inv = 1 / Math.sqrt(x * x + y * y + z * z + w * w);
+      quatA[q] = x * inv; quatA[q + 1] = y * inv; quatA[q + 2] = z * inv; quatA[q + 3] = w * inv;
+      quatToMatrix(quatA, q, local, 9 * i);
     }
     const o3 = 3 * i;
     trans[o3] = beta * trans[o3]! + alpha * trans2[o3]!;
