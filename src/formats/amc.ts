@@ -259,6 +259,14 @@ export function parseAmc(text: string, asf: AsfData, fileName = 'motion.amc', op
         const found = entryIndex.get(name);
         if (found === undefined) {
           const failLineEnd = lineEnd(text, pos);
+          if (/^[-+.]?[0-9]/.test(name)) {
+            // A number where a frame number or bone name belongs (e.g. a negative frame number).
+            throw new ScanFailure(
+              fail(fileName, line, lineStart, tokenStart, 'bad-frame-number', `expected a frame number or a bone name, found '${tokenAt(text, tokenStart)}'`),
+              false,
+              failLineEnd,
+            );
+          }
           // A name cut short at the very end of the file is a truncated frame, not a stranger.
           const cutShort = entryNames.some((nm) => nm.length > name.length && nm.startsWith(name));
           throw new ScanFailure(unknownBones(text, tokenStart, lineStart, line, entryIndex, asf, fileName), cutShort, failLineEnd);

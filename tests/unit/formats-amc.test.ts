@@ -222,6 +222,8 @@ describe('parseAmc malformations', () => {
     expectError(replaceOnce(base, '\n1\n', '\n1 2\n'), 'bad-frame-number', firstFrame, /alone on its line/);
     expectError(replaceOnce(base, '\n2\n', '\n1\n'), 'bad-frame-number', lineOf(base, '\n2\n') + 1, /frame number 1 does not follow frame 1/);
     expectError(replaceOnce(base, '\n2\n', '\n99999999999\n'), 'bad-frame-number', lineOf(base, '\n2\n') + 1, /too large/);
+    expectError(replaceOnce(base, '\n2\n', '\n-2\n'), 'bad-frame-number', lineOf(base, '\n2\n') + 1, /found '-2'/);
+    expectError(replaceOnce(base, '\n2\n', '\n2.5\n'), 'bad-frame-number', lineOf(base, '\n2\n') + 1, /found '2.5'/);
   });
 
   it('unexpected-token: header keyword after frames, junk after a keyword, angle unit twice', () => {
