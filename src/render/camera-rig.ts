@@ -185,9 +185,11 @@ export class CameraRig {
       const goalZ = subject.position.z;
       const k = 1 - Math.exp(-dt / FOLLOW_TAU);
       const t = this.animating ? this.toTarget : this.controls.target;
-      const dx = (goalX - t.x) * k;
-      const dz = (goalZ - t.z) * k;
-      if (Math.abs(goalX - t.x) + Math.abs(goalZ - t.z) > 1e-4) {
+      // Within a millimetre, land exactly (and stop asking for frames).
+      const close = Math.abs(goalX - t.x) + Math.abs(goalZ - t.z) < 1e-3;
+      const dx = close ? goalX - t.x : (goalX - t.x) * k;
+      const dz = close ? goalZ - t.z : (goalZ - t.z) * k;
+      if (dx !== 0 || dz !== 0) {
         moving = true;
         t.x += dx;
         t.z += dz;

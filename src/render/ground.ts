@@ -64,6 +64,10 @@ export class Ground {
   private readonly gridMaterial: ShaderMaterial;
   private readonly shadowMaterial = new ShadowMaterial({ opacity: 0.55, depthWrite: false });
   private readonly geometry = new PlaneGeometry(SIZE, SIZE);
+  /** Unit square, scaled to the shadow's area: shading the whole floor for shadows costs a lot of
+   * fragment work (most of a frame with a software renderer) for pixels that can have none. */
+  private readonly shadowGeometry = new PlaneGeometry(1, 1);
+  private readonly shadowPlane: Mesh;
 
   constructor() {
     this.object.name = 'ground';
@@ -88,9 +92,10 @@ export class Ground {
     const grid = new Mesh(this.geometry, this.gridMaterial);
     grid.rotation.x = -Math.PI / 2;
     grid.renderOrder = -2;
-    const shadow = new Mesh(this.geometry, this.shadowMaterial);
+    const shadow = new Mesh(this.shadowGeometry, this.shadowMaterial);
     shadow.rotation.x = -Math.PI / 2;
     shadow.receiveShadow = true;
+    this.shadowPlane = shadow;
     shadow.renderOrder = -1;
     this.object.add(grid, shadow);
   }
@@ -105,6 +110,12 @@ export class Ground {
     (this.gridMaterial.uniforms.center.value as Vector3).set(x, 0, z);
   }
 
+  /** Where shadows can fall: a square of side 2 * halfExtent centred at (x, z), metres. */
+  setShadowArea(x: number, z: number, halfExtent: number): void {
+    this.shadowPlane.position.set(x, 0, z);
+    this.shadowPlane.scale.set(2 * halfExtent, 2 * halfExtent, 1);
+  }
+
   /** Grid fade radii in metres; scaled with the camera distance so zooming out shows more floor. */
   setFade(near: number, far: number, poolRadius = 4.5): void {
     this.gridMaterial.uniforms.poolRadius.value = poolRadius;
@@ -114,6 +125,7 @@ export class Ground {
 
   dispose(): void {
     this.geometry.dispose();
+    this.shadowGeometry.dispose();
     this.gridMaterial.dispose();
     this.shadowMaterial.dispose();
   }

@@ -70,8 +70,8 @@ export class Stage {
     this.scene.fog = new Fog(BACKGROUND, 14, 60);
 
     const shadow = this.topLight.shadow;
-    shadow.mapSize.set(2048, 2048);
-    shadow.radius = 5; // PCF kernel radius in texels: a soft edge, as under a large softbox
+    shadow.mapSize.set(1024, 1024); // 6 mm texels over the default 6 m square: enough under a soft kernel
+    shadow.radius = 4; // PCF kernel radius in texels: a soft edge, as under a large softbox
     shadow.bias = -0.0004;
     shadow.normalBias = 0.02;
     shadow.camera.near = 0.5;
@@ -126,6 +126,7 @@ export class Stage {
       cam.bottom = -e;
       cam.updateProjectionMatrix();
     }
+    this.ground.setShadowArea(center.x, center.z, e);
     this.keyLight.position.copy(center).add(this.lightOffset);
     this.keyLight.target.position.copy(center);
     this.topLight.position.copy(center).add(this.topOffset);

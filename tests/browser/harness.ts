@@ -112,7 +112,7 @@ export interface PageSession {
 
 export async function openPage(browser: Browser, server: AppServer, path = '', options: OpenOptions = {}): Promise<PageSession> {
   const context = await browser.newContext({
-    viewport: options.viewport ?? { width: 1280, height: 760 },
+    viewport: options.viewport ?? { width: 1024, height: 640 }, // software WebGL: keep the pixel count modest
     deviceScaleFactor: options.deviceScaleFactor ?? 1,
   });
   const consoleErrors: string[] = [];

@@ -133,6 +133,59 @@ describe('the app page', () => {
   });
 });
 
+describe('camera', () => {
+  it('front shows the subject from the front, top from above, follow tracks the root', async () => {
+    const s = await openApp();
+    await pauseAt(s.page, 2);
+    const front = await s.page.evaluate(() => {
+      const p = document.querySelector('sinew-player')!;
+      p.setCameraPreset('front', { instant: true });
+      p.capturePixels();
+      const left = p.projectJoint(0, 2)!; // lfemur end: the left knee
+      const right = p.projectJoint(0, 7)!; // rfemur end: the right knee
+      return { left: left.x, right: right.x, orbit: p.cameraOrbit!, preset: p.cameraPreset };
+    });
+    expect(front.preset).toBe('front');
+    // Facing the subject, their left knee is on the viewer's right.
+    expect(front.left).toBeGreaterThan(front.right);
+    expect(front.orbit.elevationDeg).toBeLessThan(15);
+
+    const top = await s.page.evaluate(() => {
+      const p = document.querySelector('sinew-player')!;
+      p.setCameraPreset('top', { instant: true });
+      return p.cameraOrbit!;
+    });
+    expect(top.elevationDeg).toBeGreaterThan(85);
+
+    const follow = await s.page.evaluate(async () => {
+      const p = document.querySelector('sinew-player')!;
+      const wait = (ms: number) => new Promise((r) => setTimeout(r, ms));
+      p.setCameraPreset('follow', { instant: true });
+      p.seek(4);
+      p.playbackRate = 2;
+      p.play();
+      await wait(1200);
+      const moved = p.currentTime - 4;
+      p.pause();
+      // The camera glides on until it has caught up, then rendering stops by itself: wait for that
+      // (however slow the software renderer is), not for a fixed time.
+      let frames = -1;
+      for (let i = 0; i < 100 && p.framesRendered !== frames; i++) {
+        frames = p.framesRendered;
+        await wait(400);
+      }
+      // The root's position (bone 0's start), read from the element's own pose buffer.
+      const root = (p as unknown as { playerFigures: Array<{ pose: { starts: Float32Array } }> }).playerFigures[0].pose.starts;
+      return { moved, target: p.cameraOrbit!.target, root: [root[0], root[2]], settled: p.framesRendered === frames, preset: p.cameraPreset };
+    });
+    expect(follow.preset).toBe('follow');
+    expect(follow.moved).toBeGreaterThan(1);
+    expect(Math.hypot(follow.target[0] - follow.root[0], follow.target[2] - follow.root[1])).toBeLessThan(0.02);
+    expect(follow.settled).toBe(true);
+    s.expectClean();
+  });
+});
+
 describe('loading files', () => {
   const asf02 = fixtureText('cmu/02/02.asf');
   const amc02 = fixtureText('cmu/02/02_01.amc');
