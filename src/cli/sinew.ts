@@ -30,8 +30,12 @@ async function loadCommand(name: string): Promise<CliCommand> {
 async function overview(): Promise<string> {
   const lines = ['usage: sinew <command> [arguments]   (npm run --silent sinew -- <command> ...)', '', 'commands:'];
   for (const name of commandNames()) {
-    const c = await loadCommand(name);
-    lines.push(`  ${name.padEnd(10)} ${c.summary}`);
+    // One broken command file must not take the whole help (or the other commands) down with it.
+    const summary = await loadCommand(name).then(
+      (c) => c.summary,
+      (e: unknown) => `(cannot load: ${e instanceof Error ? e.message.split('\n')[0] : String(e)})`,
+    );
+    lines.push(`  ${name.padEnd(10)} ${summary}`);
   }
   lines.push('', "Run 'sinew <command> --help' for a command's options.");
   return lines.join('\n') + '\n';

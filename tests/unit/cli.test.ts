@@ -194,6 +194,6 @@ describe('sinew pose', () => {
       );
     });
     expect(r.code).toBe(0);
-    expect(r.stdout).toMatch(/commands:\n {2}pose/);
+    expect(r.stdout).toMatch(/commands:\n(.*\n)*? {2}pose {7}joint positions/);
   });
 });
