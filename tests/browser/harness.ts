@@ -249,13 +249,14 @@ export async function dropFiles(page: Page, files: DroppedFile[], selector = '[d
     ({ files, selector }) => {
       const transfer = new DataTransfer();
       for (const f of files) transfer.items.add(new File([f.text], f.name, { type: 'text/plain' }));
-      const fire = (type: string, target: EventTarget) =>
-        target.dispatchEvent(new DragEvent(type, { bubbles: true, cancelable: true, composed: true, dataTransfer: transfer }));
-      fire('dragenter', document.body);
+      // No named helper functions in here: tsx (esbuild keepNames) would wrap them in a __name()
+      // call that does not exist in the page.
+      const init = { bubbles: true, cancelable: true, composed: true, dataTransfer: transfer };
+      document.body.dispatchEvent(new DragEvent('dragenter', init));
       const target = document.querySelector(selector);
       if (!target) throw new Error(`dropFiles: nothing matches ${selector}`);
-      fire('dragover', target);
-      fire('drop', target);
+      target.dispatchEvent(new DragEvent('dragover', init));
+      target.dispatchEvent(new DragEvent('drop', init));
     },
     { files, selector },
   );
