@@ -600,16 +600,17 @@ export function buildAnatomy(srcDir = ANATOMY_SRC): BuildResult {
       // thoracic_anchor: where the column is pinned to the ribcage (the thorax bone), see pose.ts.
       points: P({ lumbosacral: lsBase, c7t1, ao, thoracic_anchor: spineJoint(levels.indexOf('T8')) }),
       // Knots: the ASF bone whose rotation a level takes. Lumbar bending (lowerback, upperback) is
-      // spread over L5..T12, T8..T1 turn with the ribcage (thorax), the neck bones over C7..C2 and C1
-      // turns with the head (the atlas carries the skull's rotation).
+      // spread over L5..T12, T8..T4 turn with the ribcage (thorax); the ASF neck turns about the
+      // thorax's end, which on CMU skeletons sits at about T4, so the upper thoracic levels start to
+      // follow it; C7..C2 blend the neck bones and C1 turns with the head (the atlas carries the skull).
       knots: (
         [
           ['root', 'S1', lsBase[1]],
           ['lowerback', 'L3', vCentroids[levels.indexOf('L3')]![1]],
           ['upperback', 'T12', vCentroids[levels.indexOf('T12')]![1]],
           ['thorax', 'T8', vCentroids[levels.indexOf('T8')]![1]],
-          ['thorax', 'T1', vCentroids[levels.indexOf('T1')]![1]],
-          ['lowerneck', 'C6', vCentroids[levels.indexOf('C6')]![1]],
+          ['thorax', 'T4', vCentroids[levels.indexOf('T4')]![1]],
+          ['lowerneck', 'C7', vCentroids[levels.indexOf('C7')]![1]],
           ['upperneck', 'C4', vCentroids[levels.indexOf('C4')]![1]],
           ['head', 'C1', vCentroids[levels.indexOf('C1')]![1]],
         ] as const

@@ -255,9 +255,15 @@ interface OutPoint {
 
 const GAIT_SEGMENT: Record<string, string> = { pelvis: 'pelvis', femur_r: 'femur', tibia_r: 'tibia', calcn_r: 'calcaneus' };
 
-/** arm26 base-frame points of the muscles used here all lie on the scapula (see the muscle list below). */
+/**
+ * arm26 base-frame points of the muscles used here all lie on the scapula (biceps heads: supraglenoid
+ * tubercle and coracoid; triceps long head: infraglenoid tubercle). On the forearm body, the biceps
+ * inserts on the radius (radial tuberosity), brachialis and triceps on the ulna (coronoid process,
+ * olecranon): the radius turns with pronation, so the difference shows.
+ */
 function arm26Point(p: PathPoint): OutPoint {
-  const segment = p.body === 'base' ? 'scapula' : p.body === 'r_humerus' ? 'humerus' : p.body === 'r_ulna_radius_hand' ? 'forearm' : '';
+  const forearm = p.muscle.startsWith('BIC') ? 'radius' : 'ulna';
+  const segment = p.body === 'base' ? 'scapula' : p.body === 'r_humerus' ? 'humerus' : p.body === 'r_ulna_radius_hand' ? forearm : '';
   if (!segment) throw new Error(`${p.file}, line ${p.line}: unexpected arm26 body ${p.body}`);
   return { body: p.body, segment, at: r3(p.at), src: `arm26 ${p.name} (${p.file}:${p.line})` };
 }

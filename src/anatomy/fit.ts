@@ -626,10 +626,9 @@ export function fitAnatomy(skeleton: Skeleton, asset: AnatomyAsset, units: Units
   const anchors: Array<[number, string]> = [
     [0, 'root'],
     [levelIndex('T8') + 1, 'thorax'],
-    [levelIndex('T1') + 1, 'thorax'],
     [V, 'head'],
   ];
-  if (V !== 24 || levelIndex('T8') < 0 || levelIndex('T1') < 0 || !sp['thoracic_anchor']) throw new Error('anatomy asset: expected 24 vertebrae including T8 and T1');
+  if (V !== 24 || levelIndex('T8') < 0 || !sp['thoracic_anchor']) throw new Error('anatomy asset: expected 24 vertebrae including T8');
   const discs = meshes.filter((m) => m.piece?.kind === 'disc');
   const discMesh = new Int32Array(discs.length);
   const discBelow = new Int32Array(discs.length);

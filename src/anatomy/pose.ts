@@ -10,14 +10,14 @@
 //   radius bone), about the anatomical pronation axis (radial head -> ulnar head).
 // - spine (vertebrae and discs), solved for the whole column at once by solveSpine:
 //   1. each vertebra's rotation is slerped between the two ASF chain bones whose knots bracket its
-//      height (root at the sacrum, lowerback at L3, upperback at T12, thorax from T8 to T1, lowerneck
-//      at C6, upperneck at C4, head at C1), so rotation changes a little at every level and never
+//      height (root at the sacrum, lowerback at L3, upperback at T12, thorax from T8 to T4, lowerneck
+//      at C7, upperneck at C4, head at C1), so rotation changes a little at every level and never
 //      jumps at an ASF segment boundary;
 //   2. the vertebrae are chained through their intervertebral joints from the lumbosacral joint (which
 //      the pelvis carries): p_0 = M_root(j_0), p_{k+1} = p_k + R_k (j_{k+1} - j_k), so neighbours stay
 //      in contact whatever the bend;
-//   3. the column must meet bones the ASF places: the pelvis (lumbosacral joint), the ribcage (T8/T7
-//      and C7/T1 joints, carried by the thorax bone) and the skull (atlanto-occipital joint, on the head
+//   3. the column must meet bones the ASF places: the pelvis (lumbosacral joint), the ribcage (the
+//      T8/T7 joint, carried by the thorax bone) and the skull (atlanto-occipital joint, on the head
 //      start). Between two such anchors the chain starts on the lower one; where it misses the upper
 //      one, the middle of that stretch bends a little more (a sin-shaped share of one rotation, found in
 //      two Gauss-Newton steps, keeping the rotations at both anchors), and what remains (a change of
@@ -246,7 +246,8 @@ export function solveSpine(fit: AnatomyFit, pose: Pose): void {
     carry(fit, pose, sp.anchorBone[a + 1]!, J[3 * j1]!, J[3 * j1 + 1]!, J[3 * j1 + 2]!, s, T0);
     const span = arc[j1]! - arc[j0]!;
     for (let iter = 0; iter < 3; iter++) {
-      // Chain through the joints; L = sum of f_k times each link, f_k = sin(pi t_k) the bend profile.
+      // Chain through the joints; L = sum of f_k times each link, f_k = sin(pi t_k) the bend profile
+      // at the vertebra's upper joint (0 for the top one: T8 keeps the ribcage's turn, C1 the head's).
       let lx = 0, ly = 0, lz = 0;
       for (let k = j0; k < j1; k++) {
         const ex = J[3 * k + 3]! - J[3 * k]!, ey = J[3 * k + 4]! - J[3 * k + 1]!, ez = J[3 * k + 5]! - J[3 * k + 2]!;
@@ -254,7 +255,7 @@ export function solveSpine(fit: AnatomyFit, pose: Pose): void {
         w[P + 3 * k + 3] = w[P + 3 * k]! + s[TMP]!;
         w[P + 3 * k + 4] = w[P + 3 * k + 1]! + s[TMP + 1]!;
         w[P + 3 * k + 5] = w[P + 3 * k + 2]! + s[TMP + 2]!;
-        const f = Math.sin((Math.PI * (0.5 * (arc[k]! + arc[k + 1]!) - arc[j0]!)) / span);
+        const f = Math.sin((Math.PI * (arc[k + 1]! - arc[j0]!)) / span);
         lx += f * s[TMP]!;
         ly += f * s[TMP + 1]!;
         lz += f * s[TMP + 2]!;
@@ -266,7 +267,7 @@ export function solveSpine(fit: AnatomyFit, pose: Pose): void {
       // chain reaches the anchor sideways; the ends keep their knot rotations (f = 0 there).
       const tx = (ly * rz - lz * ry) / l2, ty = (lz * rx - lx * rz) / l2, tz = (lx * ry - ly * rx) / l2;
       for (let k = j0; k < j1; k++) {
-        const f = Math.sin((Math.PI * (0.5 * (arc[k]! + arc[k + 1]!) - arc[j0]!)) / span);
+        const f = Math.sin((Math.PI * (arc[k + 1]! - arc[j0]!)) / span);
         const vx = f * tx, vy = f * ty, vz = f * tz;
         const ang = Math.hypot(vx, vy, vz);
         if (ang === 0) continue;

@@ -211,15 +211,17 @@ describe('the committed asset public/anatomy/sinew-bones.bin', () => {
       const g = asset.geometry(i);
       expect(g.positions.length).toBe(3 * m.vertexCount);
       expect(g.indices.length).toBe(3 * m.triangleCount);
+      let outside = 0;
+      let notUnit = 0;
       for (let k = 0; k < g.positions.length; k++) {
         const v = g.positions[k]!;
         const axis = k % 3;
-        expect(v).toBeGreaterThanOrEqual(m.bounds[axis]! - 1e-6);
-        expect(v).toBeLessThanOrEqual(m.bounds[axis + 3]! + 1e-6);
+        if (!(v >= m.bounds[axis]! - 1e-6 && v <= m.bounds[axis + 3]! + 1e-6)) outside++;
       }
       for (let k = 0; k < g.normals.length; k += 3) {
-        expect(Math.hypot(g.normals[k]!, g.normals[k + 1]!, g.normals[k + 2]!)).toBeCloseTo(1, 5);
+        if (!(Math.abs(Math.hypot(g.normals[k]!, g.normals[k + 1]!, g.normals[k + 2]!) - 1) < 1e-5)) notUnit++;
       }
+      expect([m.name, outside, notUnit]).toEqual([m.name, 0, 0]);
     }
   });
 
