@@ -14,7 +14,7 @@ export type Region = 'upper' | 'lower';
 export interface CataloguePoint {
   /** arm26 or gait2392 body: base, r_humerus, r_ulna_radius_hand, pelvis, femur_r, tibia_r, calcn_r. */
   body: string;
-  /** The bone the point rides on: thorax, clavicle, scapula, humerus, forearm, pelvis, femur, tibia, calcaneus. */
+  /** The bone the point rides on: thorax, clavicle, scapula, humerus, ulna, radius, pelvis, femur, tibia, calcaneus. */
   segment: string;
   at: [number, number, number];
   /** Where the number comes from (table and line). */
