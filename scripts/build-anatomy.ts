@@ -868,8 +868,11 @@ export function buildAnatomy(srcDir = ANATOMY_SRC): BuildResult {
   });
   snaps.sort((a, b) => a - b);
   say(`DAS4 deltoid/pectoralis: ${snaps.length} attachments snapped onto our meshes, median ${mm(snaps[snaps.length >> 1]!)}, max ${mm(snaps[snaps.length - 1]!)}`);
+  const landmarkNames = new Set<string>();
   for (const lm of landmarks) {
     if (!bodies[lm.body]) throw new BuildError(lm.model, `landmark ${lm.name} on unknown body '${lm.body}'`);
+    if (landmarkNames.has(lm.name)) throw new BuildError(lm.model, `landmark name ${lm.name} is not unique`);
+    landmarkNames.add(lm.name);
   }
 
   // --- header and payload.
