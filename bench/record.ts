@@ -5,42 +5,49 @@
 //   export h264 webcodecs WxH   the same through the WebCodecs fast path
 // Export should reach >= 80 % of min(render, encode): rendering the next chunk overlaps encoding.
 //
-//   npx tsx bench/record.ts [--json]      (or through bench/run.ts: recordBenchSuite())
+//   npm run bench -- --filter h264        (registered in bench/run.ts), or npx tsx bench/record.ts [--json]
 import { openRecordLab } from './record-lab.ts';
 import type { RecordLabApi } from '../tests/browser/pages/record-lab.ts';
-
-export interface BenchRecord {
-  name: string;
-  value: number;
-  unit: string;
-}
+import type { BenchRecord } from './harness.ts';
 
 declare const window: { recordLab: RecordLabApi };
 
 const SIZES = [
-  { width: 640, height: 360, frames: 300 },
-  { width: 1280, height: 720, frames: 150 },
+  { width: 640, height: 360, frames: 150 },
+  { width: 1280, height: 720, frames: 90 },
 ] as const;
+
+/** Rounds per measurement; the median is reported, so a neighbour's burst on the 2 shared cores does not decide the figure. */
+const ROUNDS = 3;
+
+const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
 
 export async function recordBenchSuite(log: (line: string) => void = () => {}): Promise<BenchRecord[]> {
   const lab = await openRecordLab();
   const out: BenchRecord[] = [];
-  const add = (name: string, value: number) => {
+  const add = (name: string, samples: number[]) => {
+    const value = median(samples);
     out.push({ name, value: Math.round(value * 10) / 10, unit: 'frames/s' });
-    log(`${name.padEnd(32)} ${value.toFixed(1).padStart(7)} frames/s`);
+    log(`${name.padEnd(32)} ${value.toFixed(1).padStart(7)} frames/s   (rounds: ${samples.map((v) => v.toFixed(1)).join(', ')})`);
+    return value;
   };
   try {
     for (const { width, height, frames } of SIZES) {
       const size = `${width}x${height}`;
-      const render = await lab.page.evaluate(([w, h, n]) => window.recordLab.benchRender(w, h, n), [width, height, frames] as const);
-      add(`render ${size}`, render);
-      const encode = await lab.page.evaluate(([w, h, n]) => window.recordLab.benchEncode(w, h, n), [width, height, frames] as const);
-      add(`encode h264 ${size}`, encode);
-      const exp = await lab.page.evaluate(([w, h, n]) => window.recordLab.benchExport(w, h, n, 'ffmpeg'), [width, height, frames] as const);
-      add(`export h264 ${size}`, exp);
-      log(`  export / min(render, encode) = ${((100 * exp) / Math.min(render, encode)).toFixed(0)} %`);
-      const wc = await lab.page.evaluate(([w, h, n]) => window.recordLab.benchExport(w, h, n, 'webcodecs'), [width, height, frames] as const);
-      add(`export h264 webcodecs ${size}`, wc);
+      const args = [width, height, frames] as const;
+      const samples = { render: [] as number[], encode: [] as number[], export: [] as number[], webcodecs: [] as number[] };
+      // Interleaved rounds: each kind sees the same mix of machine load.
+      for (let round = 0; round < ROUNDS; round++) {
+        samples.render.push(await lab.page.evaluate(([w, h, n]) => window.recordLab.benchRender(w, h, n), args));
+        samples.encode.push(await lab.page.evaluate(([w, h, n]) => window.recordLab.benchEncode(w, h, n), args));
+        samples.export.push(await lab.page.evaluate(([w, h, n]) => window.recordLab.benchExport(w, h, n, 'ffmpeg'), args));
+        samples.webcodecs.push(await lab.page.evaluate(([w, h, n]) => window.recordLab.benchExport(w, h, n, 'webcodecs'), args));
+      }
+      const render = add(`render ${size}`, samples.render);
+      const encode = add(`encode h264 ${size}`, samples.encode);
+      const exported = add(`export h264 ${size}`, samples.export);
+      log(`  export / min(render, encode) = ${((100 * exported) / Math.min(render, encode)).toFixed(0)} %`);
+      add(`export h264 webcodecs ${size}`, samples.webcodecs);
     }
   } finally {
     await lab.close();

@@ -7,7 +7,8 @@
 // Frame k of the file shows clip time from + k / fps exactly, rendered offscreen at width x height by
 // the element (see RecordingHost); encoding is src/record's business (WebCodecs or ffmpeg.wasm).
 // The element's view mode and camera are set for the recording and restored afterwards, also when
-// it fails or is cancelled.
+// it fails or is cancelled. Playback pauses while recording (and resumes after): the live loop must
+// not move the camera or the pose between two recorded frames.
 import {
   createRecorder,
   evenSize,
@@ -78,6 +79,9 @@ export interface RecordingHost extends EventTarget {
   cameraOrbit: unknown;
   renderFrameAt(seconds: number, width: number, height: number, target: Uint8Array): void;
   createRecordingSource?(init: RecordingSourceInit): FrameSource & { dispose(): void };
+  readonly paused?: boolean;
+  pause?(): void;
+  play?(): void;
 }
 
 export interface RecordApi {
@@ -120,8 +124,10 @@ export async function recordPlayer(host: RecordingHost, options: PlayerRecordOpt
   const element = host instanceof Element ? host : null;
   element?.toggleAttribute('recording', true);
   const saved = { view: host.viewMode, preset: host.cameraPreset, orbit: host.cameraOrbit };
+  const resume = host.paused === false;
   let source: (FrameSource & { dispose?: () => void }) | null = null;
   try {
+    if (resume) host.pause?.();
     if (view !== host.viewMode) host.viewMode = view;
     if (camera !== 'current') host.setCameraPreset(camera, { instant: true });
     const init: RecordingSourceInit = { width, height, start: plan.start, fps, frameCount: plan.frameCount, view, camera, background: options.background };
@@ -144,6 +150,7 @@ export async function recordPlayer(host: RecordingHost, options: PlayerRecordOpt
     }
     element?.toggleAttribute('recording', false);
     running.delete(host);
+    if (resume) host.play?.();
   }
 }
 

@@ -14,6 +14,8 @@
 //   controls  attribute controls (transport bar and toolbars inside the element)
 //   keyboard  handleKey(event) (and the element's own keydown when focused)
 //   capture   renderFrameAt(s, w, h, rgba), capturePixels(), projectJoint(figure, bone)
+//   record    record({from, to, fps, width, height, format, view, camera, signal}) -> Promise<Blob>,
+//             recording; event progress; attribute recording (while it runs) — ./record-feature.ts
 
 import '../render'; // registers the built-in view modes
 import { CameraFeature } from './features/camera';
@@ -24,9 +26,10 @@ import { LoadingFeature } from './features/loading';
 import { PlaybackFeature } from './features/playback';
 import { ViewFeature } from './features/view';
 import { SinewPlayerBase } from './player-base';
+import { RecordFeature } from './record-feature';
 
-export class SinewPlayer extends CaptureFeature(
-  KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))))),
+export class SinewPlayer extends RecordFeature(
+  CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase))))))),
 ) {}
 
 export const TAG_NAME = 'sinew-player';
@@ -43,3 +46,4 @@ export type { ClipInput, SourceInput, SinewErrorDetail } from './clip';
 export type { FigureInfo } from './figures';
 export type { LoadOptions, LoadEventDetail } from './features/loading';
 export type { CapturedPixels } from './features/capture';
+export type { PlayerRecordOptions, RecordProgressDetail } from './record-feature';

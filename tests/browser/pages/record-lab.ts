@@ -305,6 +305,36 @@ async function decode(id: number, format: RecordFormat): Promise<DecodeResult> {
   }
 }
 
+/** Stores a file made elsewhere (e.g. by the app page's player) for probe/decode. */
+function importBytes(base64: string, type: string): number {
+  const bin = atob(base64);
+  const bytes = new Uint8Array(bin.length);
+  for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+  const id = nextId++;
+  blobs.set(id, new Blob([bytes], { type }));
+  return id;
+}
+
+/** Decodes a recording to 160x90 RGBA (area filter) and returns the chosen frames, base64. */
+async function decodeFrames(id: number, format: RecordFormat, indices: number[]): Promise<{ frames: number; picked: string[] }> {
+  const ff = await getDecoder();
+  const input = `in.${format}`;
+  await ff.writeFile(input, await bytesOf(id));
+  const rc = await ff.exec(['-hide_banner', '-i', input, '-vsync', 'passthrough', '-vf', 'scale=160:90:flags=area', '-pix_fmt', 'rgba', '-f', 'rawvideo', 'out.rgba']);
+  if (rc !== 0) throw new Error(`decode failed (${rc})`);
+  const raw = (await ff.readFile('out.rgba')) as Uint8Array;
+  await ff.deleteFile(input);
+  await ff.deleteFile('out.rgba');
+  const frameBytes = 160 * 90 * 4;
+  const picked = indices.map((k) => {
+    const f = raw.subarray(k * frameBytes, (k + 1) * frameBytes);
+    let bin = '';
+    for (let i = 0; i < f.length; i += 0x8000) bin += String.fromCharCode(...f.subarray(i, i + 0x8000));
+    return btoa(bin);
+  });
+  return { frames: raw.length / frameBytes, picked };
+}
+
 /** Decodes a PNG with the browser and compares it with a fresh render of the same time. */
 async function comparePng(id: number, width: number, height: number, t: number) {
   const bitmap = await createImageBitmap(blobs.get(id)!);
@@ -489,6 +519,8 @@ const lab = {
   benchExport,
   probe: async (id: number, format: RecordFormat) => probeRecording(format, await bytesOf(id)),
   decode,
+  decodeFrames,
+  importBytes,
   comparePng,
   forget: (id: number) => blobs.delete(id),
   dispose: () => recorder.dispose(),

@@ -1,0 +1,164 @@
+// Recording from the real <sinew-player> of the built app (the bundled clip 60_01): player.record()
+// to MP4 and MPEG-1, probed from the bytes in Node, decoded by the recording lab's own ffmpeg.wasm,
+// and compared frame by frame with the player's own renders of the same clip times, so the check
+// is "frame k shows clip time k / fps" on the real scene, not only on the synthetic one.
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { Page } from 'playwright-core';
+import { useBrowserApp, waitForPlayer } from './harness';
+import { openRecordLab, type RecordLab } from '../../bench/record-lab.ts';
+import type { RecordLabApi } from './pages/record-lab.ts';
+import { probeRecording } from '../../src/record/probe.ts';
+import type { RecordFormat } from '../../src/record/index.ts';
+import type { PlayerRecordOptions } from '../../src/embed/record-feature.ts';
+
+declare const window: { recordLab: RecordLabApi };
+
+const app = useBrowserApp();
+let lab: RecordLab;
+
+beforeAll(async () => {
+  lab = await openRecordLab();
+});
+afterAll(async () => {
+  await lab?.close();
+});
+
+const W = 160;
+const H = 90;
+
+interface AppRecording {
+  base64: string;
+  type: string;
+  events: number;
+  last: { phase: string; done: number; total: number } | null;
+  attributeDuring: boolean;
+}
+
+/** Pauses at 0 with a fixed camera and view, then records through the element's own API. */
+function recordInApp(page: Page, options: PlayerRecordOptions): Promise<AppRecording> {
+  return page.evaluate(async (o) => {
+    const p = document.querySelector('sinew-player')!;
+    p.pause();
+    p.seek(0);
+    p.viewMode = 'skeleton';
+    p.setCameraPreset('front', { instant: true });
+    let events = 0;
+    let last: AppRecording['last'] = null;
+    let attributeDuring = false;
+    const onProgress = (e: Event) => {
+      const d = (e as CustomEvent<{ phase: string; done: number; total: number }>).detail;
+      events++;
+      last = { phase: d.phase, done: d.done, total: d.total };
+      attributeDuring ||= p.hasAttribute('recording');
+    };
+    p.addEventListener('progress', onProgress);
+    try {
+      const blob = await p.record(o);
+      const bytes = new Uint8Array(await blob.arrayBuffer());
+      let bin = '';
+      for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+      return { base64: btoa(bin), type: blob.type, events, last, attributeDuring };
+    } finally {
+      p.removeEventListener('progress', onProgress);
+    }
+  }, options);
+}
+
+/** The player's own renders of clip times `times` at 640x360, box-filtered to 160x90 (as the lab decodes). */
+function referenceFrames(page: Page, times: number[]): Promise<string[]> {
+  return page.evaluate((ts) => {
+    const p = document.querySelector('sinew-player')!;
+    const full = new Uint8Array(640 * 360 * 4);
+    const small = new Uint8Array(160 * 90 * 4);
+    const out: string[] = [];
+    for (const t of ts) {
+      p.renderFrameAt(t, 640, 360, full);
+      for (let y = 0; y < 90; y++) {
+        for (let x = 0; x < 160; x++) {
+          for (let c = 0; c < 4; c++) {
+            let sum = 0;
+            for (let dy = 0; dy < 4; dy++) for (let dx = 0; dx < 4; dx++) sum += full[((y * 4 + dy) * 640 + x * 4 + dx) * 4 + c];
+            small[(y * 160 + x) * 4 + c] = Math.round(sum / 16);
+          }
+        }
+      }
+      let bin = '';
+      for (let i = 0; i < small.length; i += 0x8000) bin += String.fromCharCode(...small.subarray(i, i + 0x8000));
+      out.push(btoa(bin));
+    }
+    return out;
+  }, times);
+}
+
+const decodeB64 = (s: string) => new Uint8Array(Buffer.from(s, 'base64'));
+
+/** Pixels whose colour differs by more than 40 (sum over RGB): where the figure moved. */
+function changedPixels(a: Uint8Array, b: Uint8Array): number {
+  let n = 0;
+  for (let i = 0; i < W * H * 4; i += 4) {
+    if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 40) n++;
+  }
+  return n;
+}
+
+async function checkRecording(page: Page, format: RecordFormat, rec: AppRecording) {
+  const bytes = decodeB64(rec.base64);
+  const info = probeRecording(format, bytes);
+  expect(info).toMatchObject({ width: 640, height: 360, frameCount: 60, fps: 30 });
+  expect(info.codec).toBe(format === 'mp4' ? 'avc1' : 'mpeg1video');
+  expect(info.durationSeconds).toBeCloseTo(2, 6);
+  expect(rec.last).toEqual({ phase: 'record', done: 60, total: 60 });
+  expect(rec.events).toBeGreaterThan(2);
+  expect(rec.attributeDuring).toBe(true);
+
+  const id = await lab.page.evaluate(([b64, type]) => window.recordLab.importBytes(b64, type), [rec.base64, rec.type] as const);
+  const picks = [4, 30, 56];
+  const decoded = await lab.page.evaluate(([i, f, k]) => window.recordLab.decodeFrames(i, f, k), [id, format, picks] as const);
+  expect(decoded.frames).toBe(60);
+  const frames = decoded.picked.map(decodeB64);
+  // Far apart: the dancer moved.
+  expect(changedPixels(frames[0], frames[2])).toBeGreaterThan(60);
+  // Each decoded frame k matches the player's render of k/30 better than its renders 2 frames earlier
+  // or later (a frame off by one would be halfway to those), and far better than 4 frames away.
+  // Not zero: lossy coding blurs the thin bones' edges.
+  for (let i = 0; i < picks.length; i++) {
+    const k = picks[i];
+    const refs = (await referenceFrames(page, [k - 4, k - 2, k, k + 2, k + 4].map((f) => f / 30))).map(decodeB64);
+    const [far0, near0, exact, near1, far1] = refs.map((r) => changedPixels(frames[i], r));
+    expect(exact).toBeLessThan(Math.min(near0, near1));
+    expect(exact).toBeLessThan(0.6 * Math.min(far0, far1));
+  }
+}
+
+describe('recording the real player', () => {
+  it('player.record() writes 2 s of 60_01 at 30 fps, 640x360, to MP4 (ffmpeg.wasm), frame-exact', async () => {
+    const s = await app.open();
+    await waitForPlayer(s.page);
+    const rec = await recordInApp(s.page, { from: 0, to: 2, fps: 30, width: 640, height: 360, format: 'mp4', encoder: 'ffmpeg', camera: 'current' });
+    expect(rec.type).toBe('video/mp4');
+    await checkRecording(s.page, 'mp4', rec);
+    // The element is itself again: not recording, and its view untouched.
+    expect(await s.page.evaluate(() => {
+      const p = document.querySelector('sinew-player')!;
+      return { recording: p.recording, attribute: p.hasAttribute('recording'), view: p.viewMode, preset: p.cameraPreset };
+    })).toEqual({ recording: false, attribute: false, view: 'skeleton', preset: 'front' });
+    s.expectClean();
+  });
+
+  it('and to MPEG-1 .mpg, frame-exact', async () => {
+    const s = await app.open();
+    await waitForPlayer(s.page);
+    const rec = await recordInApp(s.page, { from: 0, to: 2, fps: 30, width: 640, height: 360, format: 'mpg' });
+    expect(rec.type).toBe('video/mpeg');
+    await checkRecording(s.page, 'mpg', rec);
+    s.expectClean();
+  });
+
+  it('and to MP4 through WebCodecs (the default where available), frame-exact', async () => {
+    const s = await app.open();
+    await waitForPlayer(s.page);
+    const rec = await recordInApp(s.page, { from: 0, to: 2, fps: 30, width: 640, height: 360, format: 'mp4' });
+    await checkRecording(s.page, 'mp4', rec);
+    s.expectClean();
+  });
+});
