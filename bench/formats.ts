@@ -1,6 +1,6 @@
 // Parsing speed of the AMC scanner and the peer comparison:
-//   parse 131_01.amc            frames/s and MB/s (994 frames, 0.8 MB)
-//   parse 135_02.amc            MB/s (the largest shared take, 4.2 MB, 5202 frames) and ms
+//   parse 131_01.amc            frames/s (994 frames, 0.8 MB); '... throughput' in MB/s
+//   parse 135_02.amc            MB/s (the largest shared take, 4.2 MB, 5202 frames); '... time' in ms
 //   sinew asf+amc 131_01        frames/s from ASF+AMC text to a playable clip (parse both + buildSkeleton)
 //   three.js BVHLoader 131_01.bvh   frames/s from BVH text to a playable clip (three's own loader)
 // The BVH is a third-party conversion of the same take, so both sides produce the same 994 frames.
@@ -32,9 +32,11 @@ const MB = (chars: number): number => chars / 1e6;
 const round = (x: number, digits = 1): number => Number(x.toFixed(digits));
 
 bench('parse 131_01.amc', 'frames/s', () => Math.round(frames131 / parse131()));
-bench('parse 131_01.amc', 'MB/s', () => round(MB(amc131Text.length) / parse131()));
+// Record names stay unique (github-action-benchmark keys series by name), so the second unit of a
+// measurement is named apart.
+bench('parse 131_01.amc throughput', 'MB/s', () => round(MB(amc131Text.length) / parse131()));
 bench('parse 135_02.amc', 'MB/s', () => round(MB(amc135Text.length) / parse135()));
-bench('parse 135_02.amc', 'ms', () => round(parse135() * 1000, 2));
+bench('parse 135_02.amc time', 'ms', () => round(parse135() * 1000, 2));
 
 bench('sinew asf+amc 131_01', 'frames/s', () => {
   const t = timePerCall(() => {
