@@ -1,0 +1,246 @@
+// The anatomical bone layer ('anatomy-bones'): the open bone meshes of the asset, fitted to the figure's
+// skeleton (src/anatomy/fit.ts) and placed every frame (src/anatomy/pose.ts).
+//
+// One three.js Mesh per bone (128 per figure): each is a raycast target carrying
+// userData { mesh, label, asfBone, segment, side } so the UI can label, highlight and inspect a bone;
+// their matrices are written from the anatomy pose (matrixAutoUpdate off), nothing is allocated per
+// frame. Geometries are decoded once per page and shared by all figures (never disposed by a layer).
+// Skeletons without the CMU bone names get the stick skeleton instead, and the reason goes to the
+// notice listeners (onAnatomyNotice), so the UI can say why.
+//
+// Units: metres, like every Pose the player passes.
+
+import {
+  BufferAttribute,
+  BufferGeometry,
+  Color,
+  DoubleSide,
+  Group,
+  Mesh,
+  MeshPhysicalMaterial,
+  type Intersection,
+  type Raycaster,
+} from 'three';
+import { decodeAnatomyAsset, type AnatomyAsset } from '../anatomy/asset';
+import { fitAnatomy, type AnatomyFit, type UnsupportedSkeleton } from '../anatomy/fit';
+import { createAnatomyPose, updateAnatomyPose, type AnatomyPose } from '../anatomy/pose';
+import type { Pose, Skeleton } from '../kinematics/types';
+import { registerLayer, registerViewMode, type FigureLayer, type FigureLayerContext, type LayerKind } from './layers';
+import { skeletonLayer } from './skeleton-layer';
+
+export const ANATOMY_LAYER_ID = 'anatomy-bones';
+/** Served from public/anatomy/ (relative to the page, so the app works under any base path). */
+export const DEFAULT_ANATOMY_URL = 'anatomy/sinew-bones.bin';
+
+/** Bone colour (sRGB): ivory, a little warm. */
+export const BONE_COLOR = '#e8dcc2';
+const BONE_SHEEN = '#f3d9c4';
+const HIGHLIGHT_COLOR = '#ffb347';
+
+/** What a bone mesh carries in userData (and what pick() returns). */
+export interface BoneInfo {
+  /** Asset mesh name, e.g. 'femur_r', 'T7', 'capitate_l'. */
+  mesh: string;
+  /** For people, e.g. 'Right femur'. */
+  label: string;
+  /** The ASF bone that moves it, e.g. 'rfemur' (vertebrae: the nearer of the spine bones they blend). */
+  asfBone: string;
+  /** Fitting segment ('femur_r', 'spine', 'hand_l', ...). */
+  segment: string;
+  side: 'left' | 'right' | 'center';
+  /** Index of the mesh in the asset. */
+  index: number;
+}
+
+export interface BonePick extends BoneInfo {
+  point: Intersection['point'];
+  distance: number;
+}
+
+// ------------------------------------------------------------------ shared asset, fits, geometry
+
+const assets = new Map<string, Promise<AnatomyAsset>>();
+
+/** Fetches and decodes the bone asset once per URL (a failed fetch may be retried later). */
+export function loadAnatomyAsset(url: string = DEFAULT_ANATOMY_URL): Promise<AnatomyAsset> {
+  let p = assets.get(url);
+  if (!p) {
+    p = fetch(url)
+      .then((r) => {
+        if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
+        return r.arrayBuffer();
+      })
+      .then((b) => decodeAnatomyAsset(b, url));
+    assets.set(url, p);
+    p.catch(() => assets.delete(url));
+  }
+  return p;
+}
+
+const fits = new WeakMap<Skeleton, WeakMap<AnatomyAsset, AnatomyFit | UnsupportedSkeleton>>();
+
+/** The skeleton's fit (metres), computed once per skeleton and asset: share it with the muscle layer. */
+export function anatomyFitFor(skeleton: Skeleton, asset: AnatomyAsset): AnatomyFit | UnsupportedSkeleton {
+  let byAsset = fits.get(skeleton);
+  if (!byAsset) fits.set(skeleton, (byAsset = new WeakMap()));
+  let fit = byAsset.get(asset);
+  if (!fit) byAsset.set(asset, (fit = fitAnatomy(skeleton, asset, 'meters')));
+  return fit;
+}
+
+const geometries = new WeakMap<AnatomyAsset, BufferGeometry[]>();
+
+/** three.js geometry of every asset mesh (body frame, metres), built once per asset. */
+export function anatomyGeometries(asset: AnatomyAsset): BufferGeometry[] {
+  let list = geometries.get(asset);
+  if (!list) {
+    list = asset.header.meshes.map((m, i) => {
+      const g = asset.geometry(i);
+      const geometry = new BufferGeometry();
+      geometry.setAttribute('position', new BufferAttribute(g.positions, 3));
+      geometry.setAttribute('normal', new BufferAttribute(g.normals, 3));
+      geometry.setIndex(new BufferAttribute(g.indices, 1));
+      geometry.computeBoundingSphere();
+      geometry.computeBoundingBox();
+      geometry.name = m.name;
+      return geometry;
+    });
+    geometries.set(asset, list);
+  }
+  return list;
+}
+
+type NoticeListener = (reason: string, ctx: FigureLayerContext) => void;
+const noticeListeners = new Set<NoticeListener>();
+
+/** Called when a figure cannot have anatomical bones (non-CMU skeleton); returns an unsubscribe. */
+export function onAnatomyNotice(listener: NoticeListener): () => void {
+  noticeListeners.add(listener);
+  return () => noticeListeners.delete(listener);
+}
+
+// -------------------------------------------------------------------------------------- layer
+
+/** A bone-like material: ivory, rough, with a soft warm sheen that reads as a little translucent. */
+export function createBoneMaterial(tint?: Color): MeshPhysicalMaterial {
+  const color = new Color(BONE_COLOR);
+  if (tint) color.lerp(tint, 0.12);
+  return new MeshPhysicalMaterial({
+    color,
+    roughness: 0.62,
+    metalness: 0,
+    sheen: 0.6,
+    sheenRoughness: 0.7,
+    sheenColor: new Color(BONE_SHEEN),
+    clearcoat: 0.08,
+    clearcoatRoughness: 0.6,
+    // Some source meshes are open (discs, parts of the skull): draw both faces.
+    side: DoubleSide,
+  });
+}
+
+export class AnatomyBoneLayer implements FigureLayer {
+  readonly object = new Group();
+  readonly meshes: Mesh[] = [];
+  readonly apose: AnatomyPose;
+  private readonly material: MeshPhysicalMaterial;
+  private readonly highlightMaterial: MeshPhysicalMaterial;
+  private highlighted = -1;
+
+  constructor(
+    readonly fit: AnatomyFit,
+    geometry: readonly BufferGeometry[],
+    tint?: Color,
+  ) {
+    this.object.name = 'anatomy-bones';
+    this.object.matrixAutoUpdate = false;
+    this.material = createBoneMaterial(tint);
+    this.highlightMaterial = createBoneMaterial();
+    this.highlightMaterial.color.set(HIGHLIGHT_COLOR);
+    this.highlightMaterial.emissive.set(HIGHLIGHT_COLOR).multiplyScalar(0.25);
+    this.apose = createAnatomyPose(fit);
+    fit.header.meshes.forEach((m, i) => {
+      const mesh = new Mesh(geometry[i], this.material);
+      mesh.name = m.name;
+      mesh.matrixAutoUpdate = false;
+      const info: BoneInfo = { mesh: m.name, label: m.label, asfBone: fit.meshBoneName[i]!, segment: m.segment, side: m.side, index: i };
+      mesh.userData = info;
+      mesh.castShadow = true;
+      this.meshes.push(mesh);
+      this.object.add(mesh);
+    });
+  }
+
+  update(pose: Pose): void {
+    updateAnatomyPose(this.fit, pose, this.apose);
+    const w = this.apose.world;
+    for (let i = 0; i < this.meshes.length; i++) {
+      const mesh = this.meshes[i]!;
+      mesh.matrix.fromArray(w, 16 * i);
+      mesh.matrixWorldNeedsUpdate = true;
+    }
+  }
+
+  /** Highlights one bone (by asset mesh name or index), or none. */
+  highlight(mesh: string | number | null): void {
+    const i = mesh === null ? -1 : typeof mesh === 'number' ? mesh : (this.fit.asset.meshIndex.get(mesh) ?? -1);
+    if (i === this.highlighted) return;
+    if (this.highlighted >= 0) this.meshes[this.highlighted]!.material = this.material;
+    this.highlighted = i;
+    if (i >= 0) this.meshes[i]!.material = this.highlightMaterial;
+  }
+
+  get highlightedBone(): BoneInfo | null {
+    return this.highlighted >= 0 ? (this.meshes[this.highlighted]!.userData as BoneInfo) : null;
+  }
+
+  /** The nearest bone under the ray (world space), or null. */
+  pick(raycaster: Raycaster): BonePick | null {
+    if (!this.object.visible) return null;
+    const hit = raycaster.intersectObjects(this.meshes, false)[0];
+    if (!hit) return null;
+    return { ...(hit.object.userData as BoneInfo), point: hit.point, distance: hit.distance };
+  }
+
+  dispose(): void {
+    // Geometries are shared per page (anatomyGeometries); only the materials are this layer's.
+    this.material.dispose();
+    this.highlightMaterial.dispose();
+  }
+}
+
+export interface AnatomyLayerOptions {
+  /** URL of the bone asset (default 'anatomy/sinew-bones.bin', relative to the page). */
+  assetUrl?: string;
+  /** Tint each figure's bones a little toward its colour (tells figures apart). Default true. */
+  tint?: boolean;
+  onCreate?: (layer: AnatomyBoneLayer, ctx: FigureLayerContext) => void;
+}
+
+/** The layer kind: anatomical bones, or the stick skeleton (plus a notice) for non-CMU skeletons. */
+export function anatomyLayerKind(options: AnatomyLayerOptions = {}): LayerKind {
+  return {
+    id: ANATOMY_LAYER_ID,
+    async create(ctx) {
+      const asset = await loadAnatomyAsset(options.assetUrl ?? DEFAULT_ANATOMY_URL);
+      const fit = anatomyFitFor(ctx.skeleton, asset);
+      if (!fit.supported) {
+        for (const listener of noticeListeners) listener(fit.reason, ctx);
+        return skeletonLayer.create(ctx);
+      }
+      const layer = new AnatomyBoneLayer(fit, anatomyGeometries(asset), options.tint === false ? undefined : ctx.color);
+      options.onCreate?.(layer, ctx);
+      return layer;
+    },
+  };
+}
+
+/**
+ * Registers the bone layer and the view modes: 'skeleton' = the anatomical bones, 'sticks' = the
+ * lighter stick skeleton (the 'skeleton' layer kind).
+ */
+export function registerAnatomyViews(options: AnatomyLayerOptions = {}): void {
+  registerLayer(anatomyLayerKind(options));
+  registerViewMode({ id: 'skeleton', label: 'Skeleton', layers: [ANATOMY_LAYER_ID], order: 20 });
+  registerViewMode({ id: 'sticks', label: 'Sticks', layers: ['skeleton'], order: 25 });
+}
