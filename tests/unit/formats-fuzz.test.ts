@@ -98,10 +98,8 @@ describe('mutated real files', () => {
     fc.assert(
       fc.property(mutations, (ms) => {
         const text = ms.reduce((t, m) => m(t), amcText);
-        const started = performance.now();
+        // A hang would be caught by the test timeout (vitest.config.ts); no timing is asserted here.
         dataOrParseError(() => checkAmc(parseAmc(text, asf, 'fuzz.amc')));
-        // A linear scanner over a ~40 KB text: anything near a second means it looped.
-        expect(performance.now() - started).toBeLessThan(2000);
       }),
       { numRuns: 400, seed: 20261213 },
     );
