@@ -68,6 +68,27 @@ describe('sinew pose', () => {
     expectMatchesReference(out, ref('60_01.json'), 1e-4);
   });
 
+  it('reproduces 02_01.json including starts and rotations (--starts --rotations)', async () => {
+    const r = await sinew('pose', `${CMU}/02/02.asf`, `${CMU}/02/02_01.amc`, '--units', 'file', '--starts', '--rotations');
+    expect(r.code).toBe(0);
+    const out = JSON.parse(r.stdout) as { frames: Array<{ starts: Record<string, number[]>; rotations: Record<string, number[][]> }> };
+    const want = JSON.parse(readFileSync(join(ROOT, 'tests/fixtures/fk/02_01.json'), 'utf8')) as typeof out;
+    expect(out.frames).toHaveLength(want.frames.length);
+    let worstStart = 0;
+    let worstRotation = 0;
+    out.frames.forEach((f, k) => {
+      expect(Object.keys(f)).toEqual(['index', 'frame', 'positions', 'starts', 'rotations']);
+      for (const [bone, s] of Object.entries(want.frames[k]!.starts)) {
+        for (let c = 0; c < 3; c++) worstStart = Math.max(worstStart, Math.abs(f.starts[bone]![c]! - s[c]!));
+      }
+      for (const [bone, m] of Object.entries(want.frames[k]!.rotations)) {
+        for (let a = 0; a < 3; a++) for (let b = 0; b < 3; b++) worstRotation = Math.max(worstRotation, Math.abs(f.rotations[bone]![a]![b]! - m[a]![b]!));
+      }
+    });
+    expect(worstStart).toBeLessThanOrEqual(1e-4);
+    expect(worstRotation).toBeLessThanOrEqual(1e-5);
+  });
+
   it('reproduces 135_02.meters.json (every 100th frame, metres)', async () => {
     const r = await sinew('pose', `${CMU}/135/135.asf`, `${CMU}/135/135_02.amc`, '--every=100', '--units=meters');
     expect(r.code).toBe(0);

@@ -8,7 +8,7 @@ import { UsageError, parseArgs, type CliCommand } from '../command.ts';
 import { csvField, formatFloat32 } from '../output.ts';
 
 const usage = `usage: sinew pose SKELETON.asf MOTION.amc [--frames 0,10,-1 | --every K | --all]
-                  [--units file|meters|inches] [--csv] [--frame-rate HZ]
+                  [--units file|meters|inches] [--csv] [--starts] [--rotations] [--frame-rate HZ]
 
 Prints the end point of every bone (and the root position) for the chosen frames.
   --frames LIST   comma-separated 0-based frame indices; negative ones count from the end (-1 = last)
@@ -16,7 +16,10 @@ Prints the end point of every bone (and the root position) for the chosen frames
   --all           every frame (the default)
   --units U       file (ASF length units), meters (default; file x (1/length) x 0.0254) or inches
   --csv           CSV instead of JSON: index,frame,root_x,root_y,root_z,<bone>_x,... one row per frame
-Output JSON: { asf, amc, units, num_frames, joints, frames: [ { index, frame, positions } ] }
+  --starts        JSON: add "starts" (each bone's start point = its parent's end)
+  --rotations     JSON: add "rotations" (each bone's global rotation, 3 rows of 3, relative to rest)
+  --frame-rate HZ capture rate (AMC files do not store it; default 120, CMU's)
+Output JSON: { asf, amc, units, num_frames, joints, frames: [ { index, frame, positions[, starts, rotations] } ] }
 (the format of the FK reference vectors). Errors go to stderr; exit 1 for bad files, 2 for bad usage.
 `;
 
@@ -55,7 +58,10 @@ export const command: CliCommand = {
   summary: 'joint positions of an ASF/AMC clip as JSON (reference-vector format) or CSV',
   usage,
   async run(args, io) {
-    const { positional, options } = parseArgs(args, ['frames', 'every', 'units', 'frame-rate'], ['all', 'csv']);
+    const { positional, options } = parseArgs(args, ['frames', 'every', 'units', 'frame-rate'], ['all', 'csv', 'starts', 'rotations']);
+    const withStarts = options.has('starts');
+    const withRotations = options.has('rotations');
+    if (options.has('csv') && (withStarts || withRotations)) throw new UsageError('--starts and --rotations go with JSON output, not --csv');
     if (positional.length !== 2) throw new UsageError(`expected SKELETON.asf and MOTION.amc, got ${positional.length} file argument(s)`);
     const [asfPath, amcPath] = positional as [string, string];
     const unitName = options.get('units') ?? 'meters';
@@ -106,7 +112,22 @@ export const command: CliCommand = {
           const i = slot[j]!;
           parts.push(`${jsonNames[j]}:[${formatFloat32(e[3 * i]!)},${formatFloat32(e[3 * i + 1]!)},${formatFloat32(e[3 * i + 2]!)}]`);
         }
-        chunks.push(`${k === 0 ? '' : ','}\n{"index":${index},"frame":${motion.frameNumbers[index]},"positions":{${parts.join(',')}}}`);
+        let extras = '';
+        if (withStarts) {
+          const st = pose.starts;
+          const list = slot.map((i, j) => `${jsonNames[j]}:[${formatFloat32(st[3 * i]!)},${formatFloat32(st[3 * i + 1]!)},${formatFloat32(st[3 * i + 2]!)}]`);
+          extras += `,"starts":{${list.join(',')}}`;
+        }
+        if (withRotations) {
+          // world is column-major: row r, column c at 16 * i + 4 * c + r.
+          const w = pose.world;
+          const list = slot.map((i, j) => {
+            const rows = [0, 1, 2].map((r) => `[${[0, 1, 2].map((c) => formatFloat32(w[16 * i + 4 * c + r]!)).join(',')}]`);
+            return `${jsonNames[j]}:[${rows.join(',')}]`;
+          });
+          extras += `,"rotations":{${list.join(',')}}`;
+        }
+        chunks.push(`${k === 0 ? '' : ','}\n{"index":${index},"frame":${motion.frameNumbers[index]},"positions":{${parts.join(',')}}${extras}}`);
       });
       chunks.push('\n]}\n');
     }
