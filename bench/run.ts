@@ -10,6 +10,7 @@ import { registry, type BenchRecord } from './harness.ts';
 const SUITES: Array<{ file: string; load: () => Promise<unknown> }> = [
   { file: 'formats.ts', load: () => import('./formats.ts') },
   { file: 'kinematics.ts', load: () => import('./kinematics.ts') },
+  { file: 'anatomy.ts', load: () => import('./anatomy.ts') },
   {
     file: 'record.ts',
     load: () =>

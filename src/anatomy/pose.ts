@@ -45,12 +45,15 @@ function checkUnits(fit: AnatomyFit, pose: Pose): void {
 }
 
 // Scratch layout in fit.scratch (float64): 0..8 rotation R, 9..11 translation, 12..15 quat A,
-// 16..19 quat B, 20..28 temp 3x3.
+// 16..19 quat B, 20..28 temp 3x3, 29..31 a spine link.
 const R0 = 0;
 const T0 = 9;
 const QA = 12;
 const QB = 16;
 const TMP = 20;
+const LINK = 29;
+/** A constant weight of one half (for discs), in an array: see slerpInto. */
+const HALF = new Float64Array([0.5]);
 
 /** Quaternion (x, y, z, w) of the rotation block of column-major 4x4 m at offset o (Shepperd). */
 function quatOf(m: Float32Array, o: number, q: Float64Array, qo: number): void {
@@ -84,7 +87,7 @@ function quatOf(m: Float32Array, o: number, q: Float64Array, qo: number): void {
     y = (m12 + m21) / s;
     z = 0.25 * s;
   }
-  const len = Math.hypot(x, y, z, w) || 1;
+  const len = Math.sqrt(x * x + y * y + z * z + w * w) || 1;
   q[qo] = x / len;
   q[qo + 1] = y / len;
   q[qo + 2] = z / len;
@@ -162,8 +165,13 @@ function boneQuat(pose: Pose, b: number, q: Float64Array, qo: number): void {
   quatOf(pose.world, 16 * b, q, qo);
 }
 
-/** Slerp of quaternions a (at ao) and b (at bo) by w into out (at oo), shortest arc. */
-function slerpInto(q: Float64Array, ao: number, bo: number, w: number, out: Float64Array, oo: number): void {
+/**
+ * Slerp of quaternions a (at ao) and b (at bo) by the weight weights[wi] into out (at oo), shortest
+ * arc. Doubles travel in arrays, not as arguments: V8 boxes a double passed to a call it does not
+ * inline, which would allocate every frame.
+ */
+function slerpInto(q: Float64Array, ao: number, bo: number, weights: Float64Array, wi: number, out: Float64Array, oo: number): void {
+  const w = weights[wi]!;
   const ax = q[ao]!, ay = q[ao + 1]!, az = q[ao + 2]!, aw = q[ao + 3]!;
   let bx = q[bo]!, by = q[bo + 1]!, bz = q[bo + 2]!, bw = q[bo + 3]!;
   let cos = ax * bx + ay * by + az * bz + aw * bw;
@@ -180,7 +188,7 @@ function slerpInto(q: Float64Array, ao: number, bo: number, w: number, out: Floa
     kb = Math.sin(w * th) / sn;
   }
   const x = ka * ax + kb * bx, y = ka * ay + kb * by, z = ka * az + kb * bz, ww = ka * aw + kb * bw;
-  const l = Math.hypot(x, y, z, ww) || 1;
+  const l = Math.sqrt(x * x + y * y + z * z + ww * ww) || 1;
   out[oo] = x / l;
   out[oo + 1] = y / l;
   out[oo + 2] = z / l;
@@ -196,8 +204,9 @@ function quatToBlock(q: Float64Array, qo: number, d: Float64Array, o: number): v
   d[o + 15] = 1;
 }
 
-/** out[oo..2] = M_b(x) = G_b (x - S_b) + start_b for the rest-world point x. */
-function carry(fit: AnatomyFit, pose: Pose, b: number, x: number, y: number, z: number, out: Float64Array, oo: number): void {
+/** out[oo..2] = M_b(x) = G_b (x - S_b) + start_b for the rest-world point x = src[so..so+2]. */
+function carry(fit: AnatomyFit, pose: Pose, b: number, src: Float64Array, so: number, out: Float64Array, oo: number): void {
+  const x = src[so]!, y = src[so + 1]!, z = src[so + 2]!;
   const W = pose.world;
   const g = 16 * b;
   const S = fit.restStarts;
@@ -207,8 +216,9 @@ function carry(fit: AnatomyFit, pose: Pose, b: number, x: number, y: number, z: 
   out[oo + 2] = W[g + 2]! * dx + W[g + 6]! * dy + W[g + 10]! * dz + W[g + 14]!;
 }
 
-/** Rotation of vector (x, y, z) by quaternion q[qo..] into out[oo..]. */
-function rotateByQuat(q: Float64Array, qo: number, x: number, y: number, z: number, out: Float64Array, oo: number): void {
+/** Rotation of the vector v[vo..vo+2] by quaternion q[qo..] into out[oo..]. */
+function rotateByQuat(q: Float64Array, qo: number, v: Float64Array, vo: number, out: Float64Array, oo: number): void {
+  const x = v[vo]!, y = v[vo + 1]!, z = v[vo + 2]!;
   const qx = q[qo]!, qy = q[qo + 1]!, qz = q[qo + 2]!, qw = q[qo + 3]!;
   // v' = v + 2 w (u x v) + 2 u x (u x v), u = (qx, qy, qz)
   const cx = qy * z - qz * y, cy = qz * x - qx * z, cz = qx * y - qy * x;
@@ -232,7 +242,7 @@ export function solveSpine(fit: AnatomyFit, pose: Pose): void {
   for (let k = 0; k < V; k++) {
     boneQuat(pose, sp.knotA[k]!, s, QA);
     boneQuat(pose, sp.knotB[k]!, s, QB);
-    slerpInto(s, QA, QB, sp.knotW[k]!, w, Q + 4 * k);
+    slerpInto(s, QA, QB, sp.knotW, k, w, Q + 4 * k);
   }
   w[C] = 0;
   w[C + 1] = 0;
@@ -242,16 +252,18 @@ export function solveSpine(fit: AnatomyFit, pose: Pose): void {
     const j0 = A[a]!;
     const j1 = A[a + 1]!;
     // Start on the lower anchor's target; aim for the upper anchor's.
-    carry(fit, pose, sp.anchorBone[a]!, J[3 * j0]!, J[3 * j0 + 1]!, J[3 * j0 + 2]!, w, P + 3 * j0);
-    carry(fit, pose, sp.anchorBone[a + 1]!, J[3 * j1]!, J[3 * j1 + 1]!, J[3 * j1 + 2]!, s, T0);
+    carry(fit, pose, sp.anchorBone[a]!, J, 3 * j0, w, P + 3 * j0);
+    carry(fit, pose, sp.anchorBone[a + 1]!, J, 3 * j1, s, T0);
     const span = arc[j1]! - arc[j0]!;
     for (let iter = 0; iter < 3; iter++) {
       // Chain through the joints; L = sum of f_k times each link, f_k = sin(pi t_k) the bend profile
       // at the vertebra's upper joint (0 for the top one: T8 keeps the ribcage's turn, C1 the head's).
       let lx = 0, ly = 0, lz = 0;
       for (let k = j0; k < j1; k++) {
-        const ex = J[3 * k + 3]! - J[3 * k]!, ey = J[3 * k + 4]! - J[3 * k + 1]!, ez = J[3 * k + 5]! - J[3 * k + 2]!;
-        rotateByQuat(w, Q + 4 * k, ex, ey, ez, s, TMP);
+        s[LINK] = J[3 * k + 3]! - J[3 * k]!;
+        s[LINK + 1] = J[3 * k + 4]! - J[3 * k + 1]!;
+        s[LINK + 2] = J[3 * k + 5]! - J[3 * k + 2]!;
+        rotateByQuat(w, Q + 4 * k, s, LINK, s, TMP);
         w[P + 3 * k + 3] = w[P + 3 * k]! + s[TMP]!;
         w[P + 3 * k + 4] = w[P + 3 * k + 1]! + s[TMP + 1]!;
         w[P + 3 * k + 5] = w[P + 3 * k + 2]! + s[TMP + 2]!;
@@ -269,7 +281,7 @@ export function solveSpine(fit: AnatomyFit, pose: Pose): void {
       for (let k = j0; k < j1; k++) {
         const f = Math.sin((Math.PI * (arc[k + 1]! - arc[j0]!)) / span);
         const vx = f * tx, vy = f * ty, vz = f * tz;
-        const ang = Math.hypot(vx, vy, vz);
+        const ang = Math.sqrt(vx * vx + vy * vy + vz * vz);
         if (ang === 0) continue;
         const sh = Math.sin(ang / 2) / ang;
         const dx = vx * sh, dy = vy * sh, dz = vz * sh, dw = Math.cos(ang / 2);
@@ -310,7 +322,7 @@ export function solveSpine(fit: AnatomyFit, pose: Pose): void {
     // Lower neighbour: its rotation quaternion into s[QA..] and the centroid as it carries it into s[T0..].
     if (below < 0) {
       boneQuat(pose, 0, s, QA);
-      carry(fit, pose, 0, cx, cy, cz, s, T0);
+      carry(fit, pose, 0, fit.drivePoint, 3 * mesh, s, T0);
     } else {
       const ob = 16 * below;
       for (let c = 0; c < 4; c++) s[QA + c] = w[Q + 4 * below + c]!;
@@ -323,7 +335,7 @@ export function solveSpine(fit: AnatomyFit, pose: Pose): void {
     const uy = D[oa + 1]! * cx + D[oa + 5]! * cy + D[oa + 9]! * cz + D[oa + 13]!;
     const uz = D[oa + 2]! * cx + D[oa + 6]! * cy + D[oa + 10]! * cz + D[oa + 14]!;
     for (let c = 0; c < 4; c++) s[QB + c] = w[Q + 4 * above + c]!;
-    slerpInto(s, QA, QB, 0.5, s, TMP);
+    slerpInto(s, QA, QB, HALF, 0, s, TMP);
     quatToBlock(s, TMP, D, o);
     const mx = 0.5 * (s[T0]! + ux), my = 0.5 * (s[T0 + 1]! + uy), mz = 0.5 * (s[T0 + 2]! + uz);
     D[o + 12] = mx - (D[o]! * cx + D[o + 4]! * cy + D[o + 8]! * cz);

@@ -40,7 +40,7 @@ describe('AnatomyBoneLayer', () => {
     expect((l.meshes.find((m) => m.name === 'capitate_l')!.userData as BoneInfo).asfBone).toBe('lhand');
     expect((l.meshes.find((m) => m.name === 'index_middle_r')!.userData as BoneInfo).asfBone).toBe('rfingers');
     // Geometry is shared across figures, not copied.
-    expect(layer().layer.meshes[0]!.geometry).toBe(femur.parent!.children[0]!.geometry);
+    expect(layer().layer.meshes[0]!.geometry).toBe(l.meshes[0]!.geometry);
   });
 
   it('places every mesh from the anatomy pose: the femur runs hip to knee', () => {
