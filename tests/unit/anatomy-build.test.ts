@@ -6,6 +6,7 @@ import { describe, expect, it } from 'vitest';
 import { decodeAnatomyAsset, decodeOctahedral, dequantizePosition, encodeOctahedral, quantizePosition } from '../../src/anatomy/asset.ts';
 import { decimate, mirrorZ, signedVolume, smoothNormals, weld } from '../../scripts/anatomy/mesh-ops.ts';
 import { parseVtp, VtpError } from '../../scripts/anatomy/vtp.ts';
+import { buildAnatomy } from '../../scripts/build-anatomy.ts';
 
 // A unit cube: 8 points, 6 quads (outward), written the way the OpenSim files are.
 const CUBE = `<?xml version="1.0"?>
@@ -224,6 +225,14 @@ describe('the committed asset public/anatomy/sinew-bones.bin', () => {
       expect([m.name, outside, notUnit]).toEqual([m.name, 0, 0]);
     }
   });
+
+  it('is exactly what scripts/build-anatomy.ts builds from anatomy-src/ (rebuild after changing either)', () => {
+    const { bytes: rebuilt, log } = buildAnatomy();
+    expect(Buffer.from(rebuilt).equals(bytes)).toBe(true);
+    // The build log records what it checked and measured.
+    expect(log.join('\n')).toMatch(/spine: 24 vertebrae, 22 discs/);
+    expect(log.join('\n')).toMatch(/DAS4 scapula_r -> scapula_r: similarity ICP rms \d\.\d mm/);
+  }, 120_000);
 
   it('makes the left arm the mirror image of the right', () => {
     const r = asset.geometry(asset.meshIndex.get('humerus_r')!);
