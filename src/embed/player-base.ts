@@ -259,7 +259,9 @@ export abstract class SinewPlayerBase extends HTMLElement {
 
   private runFrame(now: number): void {
     const stage = this.stage!;
-    const dt = this.lastFrameTime < 0 ? 0 : Math.min(0.1, Math.max(0, (now - this.lastFrameTime) / 1000));
+    // Clamped so a stalled tab does not fling the camera; generous, because with a slow (software)
+    // renderer frames really are that far apart and smoothing must still converge in wall time.
+    const dt = this.lastFrameTime < 0 ? 0 : Math.min(0.5, Math.max(0, (now - this.lastFrameTime) / 1000));
     this.lastFrameTime = now;
     const more = this.tick(now, dt);
     const cameraMoving = stage.update(dt, this.playerFigures.length ? this.subject : null);

@@ -45,7 +45,7 @@ const HOME_AZIMUTH = MathUtils.degToRad(35);
 const HOME_RISE = 0.3;
 const ARROW_AZIMUTH = MathUtils.degToRad(15);
 const ARROW_ELEVATION = MathUtils.degToRad(10);
-const MIN_POLAR = 0.02;
+const MIN_POLAR = 0.05;
 const MAX_POLAR = MathUtils.degToRad(88);
 
 export class CameraRig {
@@ -110,8 +110,9 @@ export class CameraRig {
       if (preset === 'front') offset.set(f.x, 0.12, f.z);
       // The subject's left side: facing rotated +90 degrees about Y (X is the subject's left at rest).
       else if (preset === 'side') offset.set(f.z, 0.12, -f.x);
-      // From above, with the subject's forward pointing up the screen.
-      else offset.set(-f.x * 0.02, 1, -f.z * 0.02);
+      // From above, with the subject's forward pointing up the screen. A few degrees off vertical:
+      // straight down, lookAt() is ill-conditioned and the view would jitter about the vertical.
+      else offset.set(-f.x * 0.06, 1, -f.z * 0.06);
       offset.setLength(d);
     }
     this.start(instant ? 0 : TRANSITION_SECONDS);
@@ -185,14 +186,18 @@ export class CameraRig {
       const goalZ = subject.position.z;
       const k = 1 - Math.exp(-dt / FOLLOW_TAU);
       const t = this.animating ? this.toTarget : this.controls.target;
-      // Within a millimetre, land exactly (and stop asking for frames).
-      const close = Math.abs(goalX - t.x) + Math.abs(goalZ - t.z) < 1e-3;
+      // Within 3 mm, land on the goal (invisible, and it ends the glide); within a micrometre, count
+      // as there. (OrbitControls
+      // re-normalises its target every update, so exact equality can be off by an ulp for ever, and
+      // "not there yet" would then ask for frames for ever.)
+      const gap = Math.abs(goalX - t.x) + Math.abs(goalZ - t.z);
+      const close = gap < 3e-3;
       const dx = close ? goalX - t.x : (goalX - t.x) * k;
       const dz = close ? goalZ - t.z : (goalZ - t.z) * k;
-      if (dx !== 0 || dz !== 0) {
+      if (gap > 1e-6) {
         moving = true;
-        t.x += dx;
-        t.z += dz;
+        t.x = close ? goalX : t.x + dx;
+        t.z = close ? goalZ : t.z + dz;
         if (!this.animating) {
           this.camera.position.x += dx;
           this.camera.position.z += dz;

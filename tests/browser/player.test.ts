@@ -170,9 +170,9 @@ describe('camera', () => {
       // The camera glides on until it has caught up, then rendering stops by itself: wait for that
       // (however slow the software renderer is), not for a fixed time.
       let frames = -1;
-      for (let i = 0; i < 100 && p.framesRendered !== frames; i++) {
+      for (let i = 0; i < 60 && p.framesRendered !== frames; i++) {
         frames = p.framesRendered;
-        await wait(400);
+        await wait(1000);
       }
       // The root's position (bone 0's start), read from the element's own pose buffer.
       const root = (p as unknown as { playerFigures: Array<{ pose: { starts: Float32Array } }> }).playerFigures[0].pose.starts;
