@@ -11,6 +11,7 @@ const SUITES: Array<{ file: string; load: () => Promise<unknown> }> = [
   { file: 'formats.ts', load: () => import('./formats.ts') },
   { file: 'kinematics.ts', load: () => import('./kinematics.ts') },
   { file: 'anatomy.ts', load: () => import('./anatomy.ts') },
+  { file: 'muscles.ts', load: () => import('./muscles.ts') },
   {
     file: 'record.ts',
     load: () =>

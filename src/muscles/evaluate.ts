@@ -1,5 +1,5 @@
 // Per-frame muscle evaluation: world positions of the system's landmarks in, mesh positions, normals
-// and per-element metrics out. Allocation-free after createMuscleEvaluator (scratch is reused); the
+// (normalized int16) and per-element metrics out. Allocation-free after createMuscleEvaluator (scratch is reused); the
 // same function runs in the worker and on the main thread, so both give identical floats.
 //
 // The models are those of the paper (section 3.4):
@@ -39,6 +39,7 @@ import {
   METRIC_STRIDE,
   MODEL_CODE,
   MX,
+  NORMAL_SCALE,
   RANGE_STRIDE,
   RG,
   type MuscleFrame,
@@ -48,6 +49,7 @@ import {
 // Imported constants copied into module constants: the per-vertex loops must not go through an
 // import binding (module namespace getters under the Node test and CLI loaders).
 const TENDON_RINGS_ = TENDON_RINGS;
+const NORMAL_SCALE_ = NORMAL_SCALE;
 const TENDON_SIDES_ = TENDON_SIDES;
 const CONE_SIDES_ = CONE_SIDES;
 const CONE_RINGS_PER_SEGMENT_ = CONE_RINGS_PER_SEGMENT;
@@ -117,7 +119,7 @@ export interface MuscleEvaluator {
 export function createMuscleFrame(system: MuscleSystem): MuscleFrame {
   return {
     positions: new Float32Array(system.layout.vertexCount * 3),
-    normals: new Float32Array(system.layout.vertexCount * 3),
+    normals: new Int16Array(system.layout.vertexCount * 3),
     metrics: new Float32Array(system.elements.length * METRIC_STRIDE_),
   };
 }
@@ -376,7 +378,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
       const gx = nx * xx + ny * yx + nz * zx;
       const gy = nx * xy + ny * yy + nz * zy;
       const gz = nx * xz + ny * yz + nz * zz;
-      const il = 1 / len3(gx, gy, gz);
+      const il = NORMAL_SCALE_ / len3(gx, gy, gz);
       nor[w] = gx * il;
       nor[w + 1] = gy * il;
       nor[w + 2] = gz * il;
@@ -418,9 +420,9 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     pos[w] = pts[0];
     pos[w + 1] = pts[1];
     pos[w + 2] = pts[2];
-    nor[w] = -tmp[0];
-    nor[w + 1] = -tmp[1];
-    nor[w + 2] = -tmp[2];
+    nor[w] = -tmp[0] * NORMAL_SCALE_;
+    nor[w + 1] = -tmp[1] * NORMAL_SCALE_;
+    nor[w + 2] = -tmp[2] * NORMAL_SCALE_;
     w += 3;
     for (let k = 0; k < rings; k++) {
       // tangent: mitre of the incoming and outgoing directions
@@ -472,9 +474,9 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
         pos[w] = cx + radius * (ex + m * ux);
         pos[w + 1] = cy + radius * (ey + m * uy);
         pos[w + 2] = cz + radius * (ez + m * uz);
-        nor[w] = ex;
-        nor[w + 1] = ey;
-        nor[w + 2] = ez;
+        nor[w] = ex * NORMAL_SCALE_;
+        nor[w + 1] = ey * NORMAL_SCALE_;
+        nor[w + 2] = ez * NORMAL_SCALE_;
         w += 3;
       }
     }
@@ -483,9 +485,9 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     pos[w] = pts[3 * last];
     pos[w + 1] = pts[3 * last + 1];
     pos[w + 2] = pts[3 * last + 2];
-    nor[w] = tx;
-    nor[w + 1] = ty;
-    nor[w + 2] = tz;
+    nor[w] = tx * NORMAL_SCALE_;
+    nor[w + 1] = ty * NORMAL_SCALE_;
+    nor[w + 2] = tz * NORMAL_SCALE_;
   }
 
   /** Unit direction from point i to point j of pts into out[o..]; falls back to the belly z for coincident points. */
@@ -656,9 +658,9 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     coneC[1] = P[1];
     coneC[2] = P[2];
     coneD[0] = coneD[1] = coneD[2] = 0;
-    nor[3 * vStart] = -ringT[0];
-    nor[3 * vStart + 1] = -ringT[1];
-    nor[3 * vStart + 2] = -ringT[2];
+    nor[3 * vStart] = -ringT[0] * NORMAL_SCALE_;
+    nor[3 * vStart + 1] = -ringT[1] * NORMAL_SCALE_;
+    nor[3 * vStart + 2] = -ringT[2] * NORMAL_SCALE_;
     w = 3;
     for (let q = 0; q < rings; q++) {
       const o = 3 * q;
@@ -691,7 +693,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
         coneD[w + 2] = rad * (ez + m * uz);
         // side normal: radial, tilted forward by the taper (radius falls along t)
         const nx = ex + taper * tx, ny = ey + taper * ty, nz = ez + taper * tz;
-        const il = 1 / len3(nx, ny, nz);
+        const il = NORMAL_SCALE_ / len3(nx, ny, nz);
         const nw = 3 * vStart + w;
         nor[nw] = nx * il;
         nor[nw + 1] = ny * il;
@@ -706,9 +708,9 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     coneC[w + 2] = P[last + 2];
     coneD[w] = coneD[w + 1] = coneD[w + 2] = 0;
     dirBetween(P, count - 2, count - 1, tmp, 0);
-    nor[3 * vStart + w] = tmp[0];
-    nor[3 * vStart + w + 1] = tmp[1];
-    nor[3 * vStart + w + 2] = tmp[2];
+    nor[3 * vStart + w] = tmp[0] * NORMAL_SCALE_;
+    nor[3 * vStart + w + 1] = tmp[1] * NORMAL_SCALE_;
+    nor[3 * vStart + w + 2] = tmp[2] * NORMAL_SCALE_;
 
     // V(s) over the triangles with p = c + s d. It is a cubic in s, and its constant and linear terms
     // vanish: at s = 0 every triangle collapses onto a ring centre line, and the linear term sums the

@@ -1,5 +1,6 @@
-// The packed buffer layout, defined once: every element owns a fixed vertex range in one positions and
-// one normals Float32Array (3 floats per vertex), bellies and cones first, then all tendon cords, so
+// The packed buffer layout, defined once: every element owns a fixed vertex range in one positions
+// Float32Array and one normals Int16Array (3 values per vertex; normals normalized by NORMAL_SCALE),
+// bellies and cones first, then all tendon cords, so
 // that a renderer can draw the whole catalogue as one geometry with two groups (muscle, tendon).
 // The triangle list is generated here once and never changes; per frame only positions and normals
 // are rewritten.

@@ -1,10 +1,13 @@
 // Mesh resolution of every muscle shape, in one place. Changing a number here changes the packed
 // layout (vertex counts) but nothing else: the volume corrections are derived from these values.
 
-/** Ellipsoid belly: vertices around the axis. */
-export const ELLIPSOID_SEGMENTS = 20;
-/** Ellipsoid belly: latitude bands from pole to pole (rings = bands - 1, plus two pole vertices). */
-export const ELLIPSOID_BANDS = 14;
+// The whole catalogue is uploaded to the GPU every frame (positions + normals, ~19k vertices at these
+// settings, ~350 KB), so vertex counts are kept to what smooth normals make look round.
+
+/** Ellipsoid belly: vertices around the axis (a multiple of 4, so the x and y axes carry vertices). */
+export const ELLIPSOID_SEGMENTS = 16;
+/** Ellipsoid belly: latitude bands from pole to pole (rings = bands - 1, plus two pole vertices; even, so the equator is a ring). */
+export const ELLIPSOID_BANDS = 12;
 
 /** Cone chain (multi-attachment): vertices around the axis. */
 export const CONE_SIDES = 16;

@@ -187,9 +187,17 @@ export interface MuscleSystem {
   maxPathPoints: number;
 }
 
+/**
+ * Normals are stored as normalized int16 (value / NORMAL_SCALE), half the bytes of float32: the
+ * buffers are uploaded to the GPU every frame, and a normal needs no more than 1/32767 precision.
+ */
+export const NORMAL_SCALE = 32767;
+
 /** One evaluation's outputs. Allocate with createMuscleFrame(), reuse every frame. */
 export interface MuscleFrame {
+  /** 3 floats per vertex (the system's units). */
   positions: Float32Array;
-  normals: Float32Array;
+  /** 3 normalized int16 per vertex (unit normal x NORMAL_SCALE). */
+  normals: Int16Array;
   metrics: Float32Array;
 }

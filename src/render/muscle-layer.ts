@@ -1,7 +1,9 @@
 // The muscles of one figure as three.js objects over the packed muscle buffers (src/muscles/layout.ts):
 // ONE BufferGeometry holding every belly, cone and tendon of the catalogue (both sides), drawn as two
-// groups (bellies with a muscle material and per-vertex colours, tendons with a paler material), so
-// the whole catalogue costs two draw calls. The index buffer is constant; per frame the positions and
+// groups (bellies with a muscle material, tendons with a paler one), so the whole catalogue costs two
+// draw calls. Per-muscle colours live in a one-row float texture (one texel per element) that the
+// muscle material reads through a constant per-vertex element id: a colour change uploads a few
+// hundred bytes, not a colour per vertex. The index buffer is constant; per frame the positions and
 // normals come from the muscle worker (or its main-thread fallback) and are attached to the existing
 // attributes without copying (the returned Float32Array becomes the attribute's array; three.js
 // uploads it on the next render). While the worker is busy the last finished frame stays on screen.
@@ -14,9 +16,14 @@
 import {
   BufferAttribute,
   BufferGeometry,
+  DataTexture,
+  FloatType,
   Group,
+  LinearSRGBColorSpace,
   Mesh,
   MeshStandardMaterial,
+  NearestFilter,
+  RGBAFormat,
   type Intersection,
   type Raycaster,
 } from 'three';
@@ -42,6 +49,8 @@ export type LandmarkPlacer = (pose: Pose, out: Float32Array) => void;
 export interface MuscleLayerOptions {
   /** The catalogue (parsed src/muscles/catalogue.json). */
   catalogue: unknown;
+  /** A system already built from this catalogue for this subject (e.g. by bindMuscles); else built here. */
+  system?: MuscleSystem;
   /** Landmarks in world space for a pose (the anatomy fit's landmark set). Gets `landmarksOf(catalogue)` order. */
   place: LandmarkPlacer;
   /** The figure's rest pose (metres): sizes the muscles to the subject. */
@@ -75,8 +84,6 @@ export interface MuscleFilter {
   only?: (name: string) => boolean;
 }
 
-/** Strain-rate changes slower than this many colour steps are not rewritten (saves uploads). */
-const COLOR_EPSILON = 1 / 512;
 /** Velocities between results further apart than this (s) or going back in time are not computed. */
 const MAX_VELOCITY_DT = 0.25;
 
@@ -93,14 +100,14 @@ export class MuscleLayer implements FigureLayer {
   private readonly geometry = new BufferGeometry();
   private readonly position: BufferAttribute;
   private readonly normal: BufferAttribute;
-  private readonly color: BufferAttribute;
+  /** One texel per element: linear RGB of its belly (alpha unused). */
+  readonly colorTexture: DataTexture;
   private readonly muscleMaterial: MeshStandardMaterial;
   private readonly tendonMaterial: MeshStandardMaterial;
   private readonly world: Float32Array;
   private readonly place: LandmarkPlacer;
   private mode: MuscleColorMode;
-  /** Per element: colour last written (linear RGB), current strain and shortening velocity. */
-  private readonly written: Float32Array;
+  /** Per element: wanted colour (linear RGB), current shortening velocity. */
   private readonly wanted: Float32Array;
   private readonly velocity: Float32Array;
   private readonly lastLength: Float32Array;
@@ -116,14 +123,13 @@ export class MuscleLayer implements FigureLayer {
 
   constructor(options: MuscleLayerOptions) {
     this.place = options.place;
-    const landmarks = muscleLandmarks(options.catalogue, options.sides);
+    const landmarks = options.system ? options.system.landmarks : muscleLandmarks(options.catalogue, options.sides);
     const restWorld = new Float32Array(landmarks.length * 3);
     options.place(options.rest, restWorld);
-    this.system = createMuscleSystem(options.catalogue, { rest: restWorld, ...(options.sides ? { sides: options.sides } : {}) });
+    this.system = options.system ?? createMuscleSystem(options.catalogue, { rest: restWorld, ...(options.sides ? { sides: options.sides } : {}) });
     const { layout } = this.system;
     const n = this.system.elements.length;
     this.world = new Float32Array(landmarks.length * 3);
-    this.written = new Float32Array(n * 3).fill(-1);
     this.wanted = new Float32Array(n * 3);
     this.velocity = new Float32Array(n);
     this.lastLength = new Float32Array(n).fill(Number.NaN);
@@ -132,13 +138,32 @@ export class MuscleLayer implements FigureLayer {
     this.mode = options.colorMode ?? 'off';
 
     this.position = new BufferAttribute(new Float32Array(layout.vertexCount * 3), 3);
-    this.normal = new BufferAttribute(new Float32Array(layout.vertexCount * 3), 3);
-    this.color = new BufferAttribute(new Float32Array(layout.vertexCount * 3), 3);
+    this.normal = new BufferAttribute(new Int16Array(layout.vertexCount * 3), 3, true);
+    const elementId = new Float32Array(layout.vertexCount);
+    for (let e = 0; e < n; e++) {
+      const start = layout.ranges[e * RANGE_STRIDE + RG.bellyVertexStart];
+      elementId.fill(e, start, start + layout.ranges[e * RANGE_STRIDE + RG.bellyVertexCount]);
+    }
     this.geometry.setAttribute('position', this.position);
     this.geometry.setAttribute('normal', this.normal);
-    this.geometry.setAttribute('color', this.color);
+    this.geometry.setAttribute('muscleId', new BufferAttribute(elementId, 1));
     this.geometry.setIndex(new BufferAttribute(layout.indices, 1));
-    this.muscleMaterial = new MeshStandardMaterial({ color: 0xffffff, vertexColors: true, roughness: 0.62, metalness: 0 });
+    this.colorTexture = new DataTexture(new Float32Array(n * 4).fill(1), n, 1, RGBAFormat, FloatType);
+    this.colorTexture.minFilter = this.colorTexture.magFilter = NearestFilter;
+    this.colorTexture.colorSpace = LinearSRGBColorSpace;
+    this.colorTexture.needsUpdate = true;
+    this.muscleMaterial = new MeshStandardMaterial({ color: 0xffffff, roughness: 0.62, metalness: 0 });
+    const colors = this.colorTexture;
+    this.muscleMaterial.onBeforeCompile = (shader) => {
+      shader.uniforms.muscleColors = { value: colors };
+      shader.vertexShader = shader.vertexShader
+        .replace('#include <common>', `#include <common>\nattribute float muscleId;\nuniform sampler2D muscleColors;\nvarying vec3 vMuscleColor;`)
+        .replace('#include <begin_vertex>', `#include <begin_vertex>\nvMuscleColor = texture2D(muscleColors, vec2((muscleId + 0.5) / ${n.toFixed(1)}, 0.5)).rgb;`);
+      shader.fragmentShader = shader.fragmentShader
+        .replace('#include <common>', `#include <common>\nvarying vec3 vMuscleColor;`)
+        .replace('#include <color_fragment>', `#include <color_fragment>\ndiffuseColor.rgb *= vMuscleColor;`);
+    };
+    this.muscleMaterial.customProgramCacheKey = () => `sinew-muscle-${n}`;
     this.tendonMaterial = new MeshStandardMaterial({ color: TENDON_COLOR, roughness: 0.38, metalness: 0 });
     this.mesh = new Mesh(this.geometry, [this.muscleMaterial, this.tendonMaterial]);
     this.mesh.name = 'muscles';
@@ -165,11 +190,14 @@ export class MuscleLayer implements FigureLayer {
     this.client.generate(restWorld, Number.NaN);
   }
 
-  /** Places the landmarks for `pose` and asks the worker for the muscles. Never waits for it. */
-  update(pose: Pose, timeSeconds = Number.NaN): void {
+  /**
+   * Places the landmarks for `pose` and asks the worker for the muscles. Never waits for it.
+   * `timeSeconds` (clip time) times the shortening velocity; without it the wall clock does.
+   */
+  update(pose: Pose, timeSeconds?: number): void {
     if (this.disposed) return;
     this.place(pose, this.world);
-    this.client.generate(this.world, timeSeconds);
+    this.client.generate(this.world, timeSeconds ?? (typeof performance !== 'undefined' ? performance.now() / 1000 : Number.NaN));
   }
 
   get colorMode(): MuscleColorMode {
@@ -190,6 +218,14 @@ export class MuscleLayer implements FigureLayer {
       this.visible[i] = sideOk && regionOk && (filter.only ? filter.only(e.name) : true) ? 1 : 0;
     });
     this.rebuildGroups();
+  }
+
+  /** Linear RGB of element e's belly as currently shown, into out[o..o+2]. */
+  elementColor(e: number, out: Float32Array | number[], o = 0): void {
+    const data = this.colorTexture.image.data as Float32Array;
+    out[o] = data[4 * e];
+    out[o + 1] = data[4 * e + 1];
+    out[o + 2] = data[4 * e + 2];
   }
 
   /** The latest metrics (METRIC_STRIDE floats per element, see src/muscles/types.ts MX), or null. */
@@ -230,12 +266,16 @@ export class MuscleLayer implements FigureLayer {
     this.disposed = true;
     this.client.dispose();
     this.geometry.dispose();
+    this.colorTexture.dispose();
     this.muscleMaterial.dispose();
     this.tendonMaterial.dispose();
   }
 
-  /** A finished frame: hand its arrays to the attributes (no copy) and update state colours. */
-  private attach(frame: MuscleFrame, time: number): void {
+  /**
+   * A finished frame: hand its arrays to the attributes (no copy) and update state colours. The
+   * client's callback calls it; public so a custom driver (or a benchmark) can feed frames.
+   */
+  attach(frame: MuscleFrame, time: number): void {
     if (this.disposed) return;
     this.position.array = frame.positions;
     this.normal.array = frame.normals;
@@ -273,25 +313,17 @@ export class MuscleLayer implements FigureLayer {
         c[3 * e + 2] = this.red[2];
       }
     }
-    const colors = this.color.array as Float32Array;
-    const ranges = this.system.layout.ranges;
+    const data = this.colorTexture.image.data as Float32Array;
     let changed = false;
     for (let e = 0; e < n; e++) {
-      const w = this.written;
-      if (Math.abs(w[3 * e] - c[3 * e]) < COLOR_EPSILON && Math.abs(w[3 * e + 1] - c[3 * e + 1]) < COLOR_EPSILON && Math.abs(w[3 * e + 2] - c[3 * e + 2]) < COLOR_EPSILON) continue;
-      w[3 * e] = c[3 * e];
-      w[3 * e + 1] = c[3 * e + 1];
-      w[3 * e + 2] = c[3 * e + 2];
-      const start = ranges[e * RANGE_STRIDE + RG.bellyVertexStart];
-      const end = start + ranges[e * RANGE_STRIDE + RG.bellyVertexCount];
-      for (let v = start; v < end; v++) {
-        colors[3 * v] = c[3 * e];
-        colors[3 * v + 1] = c[3 * e + 1];
-        colors[3 * v + 2] = c[3 * e + 2];
+      for (let k = 0; k < 3; k++) {
+        if (data[4 * e + k] !== c[3 * e + k]) {
+          data[4 * e + k] = c[3 * e + k];
+          changed = true;
+        }
       }
-      changed = true;
     }
-    if (changed) this.color.needsUpdate = true;
+    if (changed) this.colorTexture.needsUpdate = true;
   }
 
   /** Draw groups = runs of consecutive visible elements (bellies with material 0, tendons with 1). */

@@ -17,7 +17,7 @@ export interface MuscleInitMessage {
 export interface MuscleFrameSet {
   world: Float32Array;
   positions: Float32Array;
-  normals: Float32Array;
+  normals: Int16Array;
   metrics: Float32Array;
 }
 

@@ -49,24 +49,33 @@ describe('muscle layer', () => {
     layer.dispose();
   });
 
-  it('colours by strain and by shortening velocity, anatomical red when off', () => {
+  it('colours by strain and by shortening velocity, anatomical red when off (one texel per element)', () => {
     const layer = makeLayer();
-    const col = layer.mesh.geometry.getAttribute('color').array as Float32Array;
     const e = layer.system.elements.findIndex((x) => x.name === 'biceps_brachii_long_r');
-    const v = layer.system.layout.ranges[e * RANGE_STRIDE + RG.bellyVertexStart] + 5;
+    const got = new Float32Array(3);
     const red = hexToLinear(MUSCLE_RED);
-    expect([col[3 * v], col[3 * v + 1], col[3 * v + 2]].map((x) => Number(x.toFixed(5)))).toEqual([...red].map((x) => Number(x.toFixed(5))));
+    layer.elementColor(e, got);
+    expect([...got].map((x) => Number(x.toFixed(5)))).toEqual([...red].map((x) => Number(x.toFixed(5))));
+    // every belly vertex reads its element's texel
+    const ids = layer.mesh.geometry.getAttribute('muscleId').array as Float32Array;
+    const vs = layer.system.layout.ranges[e * RANGE_STRIDE + RG.bellyVertexStart];
+    expect(ids[vs]).toBe(e);
+    expect(ids[vs + layer.system.layout.ranges[e * RANGE_STRIDE + RG.bellyVertexCount] - 1]).toBe(e);
+    expect(layer.colorTexture.image.width).toBe(layer.system.elements.length);
 
     layer.setColorMode('length');
     angles = { elbow: 2.0 };
+    const version = layer.colorTexture.version;
     layer.update(fakePose(), 1.0);
+    expect(layer.colorTexture.version).toBeGreaterThan(version);
     const strain = layer.metrics![e * METRIC_STRIDE + MX.strain];
     expect(strain).toBeLessThan(-0.05); // flexed elbow: biceps shorter than rest
     const expected = new Float32Array(3);
     muscleStateColor(LENGTH_SCALE, scaleStops(LENGTH_SCALE), strain, expected, 0);
-    expect(col[3 * v]).toBeCloseTo(expected[0], 5);
-    expect(col[3 * v + 2]).toBeCloseTo(expected[2], 5);
-    expect(col[3 * v + 2]).toBeGreaterThan(col[3 * v]); // shortening is the blue end
+    layer.elementColor(e, got);
+    expect(got[0]).toBeCloseTo(expected[0], 6);
+    expect(got[2]).toBeCloseTo(expected[2], 6);
+    expect(got[2]).toBeGreaterThan(got[0]); // shortening is the blue end
 
     layer.setColorMode('velocity');
     angles = { elbow: 2.1 };
@@ -74,7 +83,11 @@ describe('muscle layer', () => {
     const speed = layer.shorteningVelocity(e);
     expect(speed).toBeGreaterThan(0); // flexing further: concentric
     muscleStateColor(VELOCITY_SCALE, scaleStops(VELOCITY_SCALE), speed, expected, 0);
-    expect(col[3 * v + 1]).toBeCloseTo(expected[1], 5);
+    layer.elementColor(e, got);
+    expect(got[1]).toBeCloseTo(expected[1], 6);
+    const mid = hexToLinear(VELOCITY_SCALE.mid);
+    expect(got[0]).toBeLessThan(mid[0]); // moved from the neutral middle towards the green (concentric) end
+    expect(got[1] / got[0]).toBeGreaterThan(mid[1] / mid[0]);
     layer.dispose();
   });
 

@@ -5,6 +5,7 @@ import { afterEach, describe, expect, it } from 'vitest';
 import catalogue from '../../src/muscles/catalogue.json' with { type: 'json' };
 import { createMuscleEvaluator, createMuscleFrame } from '../../src/muscles/evaluate.ts';
 import { createMuscleSystem } from '../../src/muscles/system.ts';
+import type { MuscleFrame } from '../../src/muscles/types.ts';
 import { MuscleClient, type MuscleWorkerLike } from '../../src/workers/muscle-client.ts';
 import { createMuscleWorkerHandler, type MuscleReply, type MuscleRequest } from '../../src/workers/muscle-protocol.ts';
 import { axisAngle, rigWorld } from './muscles-rig.ts';
@@ -12,7 +13,7 @@ import { axisAngle, rigWorld } from './muscles-rig.ts';
 const system = createMuscleSystem(catalogue);
 const poses = [0, 0.4, 0.9, 1.4, 2.0].map((elbow, i) => rigWorld(system.landmarks, { elbow, knee: elbow * 0.8, shoulder: axisAngle([1, 0.2, 0], -0.3 * i) }));
 
-function direct(world: Float32Array, measureVolume = false): { positions: Float32Array; normals: Float32Array; metrics: Float32Array } {
+function direct(world: Float32Array, measureVolume = false): MuscleFrame {
   return createMuscleEvaluator(system).evaluate(world, createMuscleFrame(system), { measureVolume });
 }
 
@@ -63,7 +64,7 @@ function channelWorker(): FakeWorker {
   return w;
 }
 
-function expectSame(a: { positions: Float32Array; normals: Float32Array; metrics: Float32Array }, b: { positions: Float32Array; normals: Float32Array; metrics: Float32Array }): void {
+function expectSame(a: MuscleFrame, b: MuscleFrame): void {
   // bit-identical: same code on the same float inputs
   expect(Buffer.from(a.positions.buffer).equals(Buffer.from(b.positions.buffer))).toBe(true);
   expect(Buffer.from(a.normals.buffer).equals(Buffer.from(b.normals.buffer))).toBe(true);

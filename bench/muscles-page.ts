@@ -1,0 +1,118 @@
+// Browser side of bench/muscles.ts: runs in Chromium on a blank page of the Vite dev server, imports
+// the app's own modules, and measures on 02_05 (the punch clip) fitted to subject 02:
+//   evaluate      the whole catalogue (both sides) on the page's main thread, ms/frame
+//   worker        one frame through the real module Worker: post, evaluate, transfer back, ms
+//   worker rate   frames in flight back to back (the newest-frame queue), ms/frame
+//   upload        main-thread cost of showing a finished frame: attach (no copy) + state colours +
+//                 three.js buffer upload, measured as render time with new buffers minus without,
+//                 on a 1x1 canvas (so rasterisation is negligible), ms/frame
+import { PerspectiveCamera, Scene, WebGLRenderer } from 'three';
+import { decodeAnatomyAsset } from '../src/anatomy/asset';
+import { fitAnatomy } from '../src/anatomy/fit';
+import { parseAmc, parseAsf } from '../src/formats/index';
+import { buildSkeleton, computePose, createPose, restPose } from '../src/kinematics/index';
+import catalogue from '../src/muscles/catalogue.json';
+import { bindMuscles } from '../src/muscles/anatomy-binding';
+import { createMuscleEvaluator, createMuscleFrame } from '../src/muscles/evaluate';
+import type { MuscleFrame } from '../src/muscles/types';
+import { MuscleLayer } from '../src/render/muscle-layer';
+import { MuscleClient } from '../src/workers/muscle-client';
+
+const median = (xs: number[]): number => [...xs].sort((a, b) => a - b)[xs.length >> 1]!;
+
+export async function benchMuscles(): Promise<Record<string, number>> {
+  const text = async (url: string): Promise<string> => (await fetch(url)).text();
+  const asf = parseAsf(await text('/tests/fixtures/cmu/02/02.asf'), '02.asf');
+  const motion = parseAmc(await text('/tests/fixtures/cmu/02/02_05.amc'), asf, '02_05.amc');
+  const skeleton = buildSkeleton(asf);
+  const asset = decodeAnatomyAsset(await (await fetch('/anatomy/sinew-bones.bin')).arrayBuffer());
+  const fit = fitAnatomy(skeleton, asset, 'meters');
+  if (!fit.supported) throw new Error(fit.reason);
+  const rest = restPose(skeleton, createPose(skeleton, 'meters'));
+  const binding = bindMuscles(catalogue, fit, rest);
+  const { system } = binding;
+  const pose = createPose(skeleton, 'meters');
+  const frames = 240;
+  const worlds: Float32Array[] = [];
+  for (let i = 0; i < frames; i++) {
+    computePose(skeleton, motion, Math.floor((i * motion.frameCount) / frames), pose);
+    worlds.push(binding.place(pose, new Float32Array(system.landmarks.length * 3)));
+  }
+  const out: Record<string, number> = {};
+
+  // main thread
+  const evaluator = createMuscleEvaluator(system);
+  const frame = createMuscleFrame(system);
+  for (let i = 0; i < frames; i++) evaluator.evaluate(worlds[i]!, frame);
+  const rounds: number[] = [];
+  for (let r = 0; r < 5; r++) {
+    const t0 = performance.now();
+    for (let i = 0; i < frames; i++) evaluator.evaluate(worlds[i]!, frame);
+    rounds.push((performance.now() - t0) / frames);
+  }
+  out.evaluate = median(rounds);
+
+  // worker: latency of one frame, then back-to-back throughput
+  const client = new MuscleClient(system);
+  if (client.mode !== 'worker') throw new Error('no worker in this browser');
+  for (let i = 0; i < 30; i++) await client.generateAsync(worlds[i]!);
+  const latency: number[] = [];
+  for (let i = 0; i < frames; i++) {
+    const t0 = performance.now();
+    await client.generateAsync(worlds[i]!);
+    latency.push(performance.now() - t0);
+  }
+  out.worker = median(latency);
+  const rate = await new Promise<number>((resolve) => {
+    let done = 0;
+    const t0 = performance.now();
+    client.onframe = () => {
+      done++;
+      if (done === frames) resolve((performance.now() - t0) / frames);
+      else client.generate(worlds[done % frames]!);
+    };
+    client.generate(worlds[0]!);
+  });
+  out.workerRate = rate;
+  client.dispose();
+
+  // upload: render with fresh buffers vs the same buffers, 1x1 canvas
+  const canvas = document.createElement('canvas');
+  canvas.width = canvas.height = 1;
+  const renderer = new WebGLRenderer({ canvas, antialias: false });
+  const scene = new Scene();
+  const camera = new PerspectiveCamera(40, 1, 0.1, 100);
+  camera.position.set(0, 1, 4);
+  const layer = new MuscleLayer({ catalogue, system, place: binding.place, rest, client: { worker: false }, colorMode: 'length' });
+  scene.add(layer.object);
+  const pair: MuscleFrame[] = [createMuscleFrame(system), createMuscleFrame(system)];
+  evaluator.evaluate(worlds[10]!, pair[0]!);
+  evaluator.evaluate(worlds[120]!, pair[1]!);
+  const gl = renderer.getContext();
+  const renderOnce = (): void => {
+    renderer.render(scene, camera);
+    gl.finish();
+  };
+  for (let i = 0; i < 20; i++) {
+    layer.attach(pair[i & 1]!, i / 120);
+    renderOnce();
+  }
+  const withUpload: number[] = [];
+  const without: number[] = [];
+  for (let r = 0; r < 5; r++) {
+    let t0 = performance.now();
+    for (let i = 0; i < 60; i++) {
+      layer.attach(pair[i & 1]!, (r * 60 + i) / 120);
+      renderOnce();
+    }
+    withUpload.push((performance.now() - t0) / 60);
+    t0 = performance.now();
+    for (let i = 0; i < 60; i++) renderOnce();
+    without.push((performance.now() - t0) / 60);
+  }
+  out.upload = Math.max(0, median(withUpload) - median(without));
+  out.render1x1 = median(without);
+  layer.dispose();
+  renderer.dispose();
+  return out;
+}

@@ -1,0 +1,96 @@
+// Muscle regeneration speed for the whole catalogue (both sides, 86 elements, ~25k vertices):
+//   muscles evaluate (node)          evaluator per frame in Node, on 02_05 fitted to subject 02
+//   muscles fk+landmarks (node)      FK and the anatomy landmarks per frame (what feeds the evaluator)
+//   muscles evaluate (Chromium)      the same evaluator on a page's main thread
+//   muscles worker frame (Chromium)  one frame through the module Worker and back (latency)
+//   muscles worker rate (Chromium)   frames back to back through the Worker (throughput)
+//   muscles upload (Chromium)        main-thread cost of showing a finished frame (attach + colours + GL upload)
+// Targets (issue 4): < 2 ms per frame in the worker, < 0.5 ms per frame on the main thread.
+//
+//   npm run bench -- --filter muscles     (registered in bench/run.ts), or npx tsx bench/muscles.ts
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+import { createServer } from 'vite';
+import { decodeAnatomyAsset } from '../src/anatomy/asset.ts';
+import { fitAnatomy } from '../src/anatomy/fit.ts';
+import { parseAmc, parseAsf } from '../src/formats/index.ts';
+import { buildSkeleton, computePose, createPose, restPose } from '../src/kinematics/index.ts';
+import catalogue from '../src/muscles/catalogue.json' with { type: 'json' };
+import { bindMuscles } from '../src/muscles/anatomy-binding.ts';
+import { createMuscleEvaluator, createMuscleFrame } from '../src/muscles/evaluate.ts';
+import { CHROMIUM_ARGS, chromiumPath } from '../tests/browser/harness.ts';
+import { bench, benchRecords, timePerCall, type BenchRecord } from './harness.ts';
+
+const ROOT = join(import.meta.dirname, '..');
+const CMU = join(ROOT, 'tests', 'fixtures', 'cmu');
+const asf = parseAsf(readFileSync(join(CMU, '02', '02.asf'), 'utf8'), '02.asf');
+const motion = parseAmc(readFileSync(join(CMU, '02', '02_05.amc'), 'utf8'), asf, '02_05.amc');
+const skeleton = buildSkeleton(asf);
+const fit = fitAnatomy(skeleton, decodeAnatomyAsset(new Uint8Array(readFileSync(join(ROOT, 'public', 'anatomy', 'sinew-bones.bin')))), 'meters');
+if (!fit.supported) throw new Error(fit.reason);
+const binding = bindMuscles(catalogue, fit, restPose(skeleton, createPose(skeleton, 'meters')));
+const { system } = binding;
+const pose = createPose(skeleton, 'meters');
+const n = 300;
+const worlds = Array.from({ length: n }, (_, i) => {
+  computePose(skeleton, motion, Math.floor((i * motion.frameCount) / n), pose);
+  return binding.place(pose, new Float32Array(system.landmarks.length * 3));
+});
+const round3 = (x: number): number => Number(x.toFixed(3));
+
+bench('muscles evaluate (node)', 'ms/frame', () => {
+  const evaluator = createMuscleEvaluator(system);
+  const frame = createMuscleFrame(system);
+  const t = timePerCall(() => {
+    for (let i = 0; i < n; i++) evaluator.evaluate(worlds[i]!, frame);
+    return frame;
+  });
+  return round3((t / n) * 1e3);
+});
+
+bench('muscles fk+landmarks (node)', 'ms/frame', () => {
+  const world = new Float32Array(system.landmarks.length * 3);
+  const t = timePerCall(() => {
+    for (let i = 0; i < n; i++) {
+      computePose(skeleton, motion, Math.floor((i * motion.frameCount) / n), pose);
+      binding.place(pose, world);
+    }
+    return world;
+  });
+  return round3((t / n) * 1e3);
+});
+
+export async function muscleBrowserSuite(log: (line: string) => void = () => {}): Promise<BenchRecord[]> {
+  const server = await createServer({ root: ROOT, server: { port: 0, host: '127.0.0.1' }, logLevel: 'error' });
+  await server.listen();
+  const browser = await chromium.launch({ executablePath: chromiumPath(), headless: true, args: [...CHROMIUM_ARGS] });
+  try {
+    const address = server.httpServer!.address() as { port: number };
+    const page = await browser.newPage();
+    // A blank document on the dev server's origin, so the page can import the app's modules.
+    await page.route('**/muscles-bench.html', (r) => r.fulfill({ body: '<!doctype html><title>muscles bench</title>', contentType: 'text/html' }));
+    await page.goto(`http://127.0.0.1:${address.port}/muscles-bench.html`);
+    // A string, not a function: the page must not see the Node loader's helper names.
+    const r = (await page.evaluate("import('/bench/muscles-page.ts').then((m) => m.benchMuscles())")) as Record<string, number>;
+    const records: BenchRecord[] = [
+      { name: 'muscles evaluate (Chromium)', unit: 'ms/frame', value: round3(r.evaluate!) },
+      { name: 'muscles worker frame (Chromium)', unit: 'ms', value: round3(r.worker!) },
+      { name: 'muscles worker rate (Chromium)', unit: 'ms/frame', value: round3(r.workerRate!) },
+      { name: 'muscles upload (Chromium)', unit: 'ms/frame', value: round3(r.upload!) },
+    ];
+    log(`  (1x1 render without upload: ${r.render1x1!.toFixed(3)} ms) ${JSON.stringify(r)}`);
+    return records;
+  } finally {
+    await browser.close();
+    await server.close();
+  }
+}
+
+benchRecords('muscles (Chromium)', muscleBrowserSuite);
+
+const isMain = process.argv[1] && import.meta.url === new URL(`file://${process.argv[1]}`).href;
+if (isMain) {
+  const { registry } = await import('./harness.ts');
+  for (const entry of registry) for (const rec of await entry.run((line) => console.error(line))) console.log(`${rec.name.padEnd(34)} ${String(rec.value).padStart(10)}  ${rec.unit}`);
+}
