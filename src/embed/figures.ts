@@ -47,6 +47,11 @@ export class PlayerFigure {
   readonly duration: number;
   readonly extent: Extent;
   view: FigureView | null = null;
+  /**
+   * Shift along world X (metres) when figures are spread apart (0 = where the capture put it). Only
+   * the figure's root node moves: poses stay in capture coordinates.
+   */
+  offsetX = 0;
 
   constructor(
     readonly clip: LoadedClip,

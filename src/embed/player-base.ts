@@ -18,6 +18,8 @@ export type PlayerConstructor<T = SinewPlayerBase> = (abstract new (...args: any
 };
 
 const MAX_PIXEL_RATIO = 2;
+/** Metres between the lanes of spread-out figures. */
+const SPREAD_GAP = 0.8;
 
 export abstract class SinewPlayerBase extends HTMLElement {
   static get observedAttributes(): string[] {
@@ -151,6 +153,32 @@ export abstract class SinewPlayerBase extends HTMLElement {
     return stage;
   }
 
+  /**
+   * Spread figures apart along X (each in its own lane, in load order) instead of where their
+   * captures put them. Off by default: takes captured together (the salsa couple) belong together.
+   */
+  protected setSpread(on: boolean): void {
+    if (on === this.spreadOn) return;
+    this.spreadOn = on;
+    this.layoutFigures();
+    this.updateFloor();
+    this.updateSubject();
+    this.requestRender();
+  }
+  private spreadOn = false;
+
+  private layoutFigures(): void {
+    const figures = this.playerFigures;
+    let lane = 0;
+    for (const f of figures) lane = Math.max(lane, f.extent.max[0] - f.extent.min[0]);
+    lane += SPREAD_GAP;
+    figures.forEach((f, i) => {
+      const center = (f.extent.min[0] + f.extent.max[0]) / 2;
+      f.offsetX = this.spreadOn ? (i - (figures.length - 1) / 2) * lane - center : 0;
+      f.view?.setOffset(f.offsetX);
+    });
+  }
+
   /** Replace the figure list (views of removed figures are disposed). */
   protected setFigures(next: PlayerFigure[]): void {
     for (const old of this.playerFigures) {
@@ -159,6 +187,7 @@ export abstract class SinewPlayerBase extends HTMLElement {
     this.playerFigures = next;
     next.forEach((f, i) => (f.index = i));
     if (this.stage) for (const f of next) if (!f.view) this.attachView(f);
+    this.layoutFigures();
     this.updateFloor();
     this.updateSubject();
     this.figuresChanged();
@@ -179,7 +208,7 @@ export abstract class SinewPlayerBase extends HTMLElement {
     s.position.set(0, 0, 0);
     for (let i = 0; i < figures.length; i++) {
       const p = figures[i].pose.starts;
-      s.position.x += p[0];
+      s.position.x += p[0] + figures[i].offsetX;
       s.position.y += p[1];
       s.position.z += p[2];
     }
@@ -204,6 +233,7 @@ export abstract class SinewPlayerBase extends HTMLElement {
       (layerId, error) => console.warn(`sinew-player: layer '${layerId}' failed`, error),
     );
     figure.view = view;
+    view.setOffset(figure.offsetX);
     view.setPose(figure.pose);
     stage.addFigure(view);
     this.figureViewCreated(figure);
@@ -225,8 +255,8 @@ export abstract class SinewPlayerBase extends HTMLElement {
       floor = Math.min(floor, f.extent.floor);
       min = Math.min(min, f.extent.min[1]);
       maxY = Math.max(maxY, f.extent.max[1]);
-      minX = Math.min(minX, f.extent.min[0]);
-      maxX = Math.max(maxX, f.extent.max[0]);
+      minX = Math.min(minX, f.extent.min[0] + f.offsetX);
+      maxX = Math.max(maxX, f.extent.max[0] + f.offsetX);
       minZ = Math.min(minZ, f.extent.min[2]);
       maxZ = Math.max(maxZ, f.extent.max[2]);
     }

@@ -85,6 +85,13 @@ export class FigureView {
     }
   }
 
+  /** Move the whole figure along world X (metres): its root node only, poses are untouched. */
+  setOffset(x: number): void {
+    this.root.matrix.makeTranslation(x, 0, 0);
+    this.root.matrixWorldNeedsUpdate = true;
+    this.root.updateMatrixWorld(true);
+  }
+
   /** Show the layers of a view mode (creating them on first use), hide the others. */
   setLayers(ids: readonly string[]): void {
     this.activeIds = ids;

@@ -55,6 +55,9 @@ export class App {
     this.setupAbout();
     this.setupKeyboard();
     $('notice').querySelector('.notice-close')!.addEventListener('click', () => this.hideNotice());
+    const spread = $('spread') as HTMLInputElement;
+    spread.checked = this.player.spread;
+    spread.addEventListener('change', () => (this.player.spread = spread.checked));
     this.renderFigures([]);
     if (initial) this.load(initial, false);
   }
@@ -204,6 +207,7 @@ export class App {
   private renderFigures(figures: FigureInfo[]): void {
     const list = $('figures');
     $('figures-empty').hidden = figures.length > 0;
+    $('spread-row').hidden = figures.length < 2;
     list.replaceChildren(
       ...figures.map((f) => {
         const li = document.createElement('li');

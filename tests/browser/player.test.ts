@@ -222,6 +222,19 @@ describe('loading files', () => {
     expect(joints.length).toBeGreaterThan(20);
     const hits = await samplePlayerPixels(s.page, joints, 2);
     expect(hits.filter((h) => fromBackground(h.rgba) > 90).length).toBeGreaterThanOrEqual(Math.ceil(joints.length * 0.8));
+
+    // "Spread apart" puts them in lanes along X: the roots end up at least a body width apart, and
+    // the moved figure is still drawn where its joints now project.
+    await s.page.check('#spread');
+    const roots = await s.page.evaluate(() => {
+      const p = document.querySelector('sinew-player')! as unknown as { playerFigures: Array<{ offsetX: number; pose: { starts: Float32Array } }> };
+      return p.playerFigures.map((f) => f.pose.starts[0] + f.offsetX);
+    });
+    expect(Math.abs(roots[1] - roots[0])).toBeGreaterThan(0.8);
+    await pauseAt(s.page, 1.0);
+    const spreadJoints = (await projectJoints(s.page, 1)).filter((j) => j.visible);
+    const spreadHits = await samplePlayerPixels(s.page, spreadJoints, 2);
+    expect(spreadHits.filter((h) => fromBackground(h.rgba) > 90).length).toBeGreaterThanOrEqual(Math.ceil(spreadJoints.length * 0.8));
     s.expectClean();
   });
 

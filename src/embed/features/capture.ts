@@ -153,7 +153,7 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       const stage = this.ensureStage();
       if (!f || !stage || bone < 0 || bone >= f.clip.skeleton.boneCount) return null;
       const e = f.pose.ends;
-      this.point.set(e[bone * 3], e[bone * 3 + 1], e[bone * 3 + 2]);
+      this.point.set(e[bone * 3] + f.offsetX, e[bone * 3 + 1], e[bone * 3 + 2]);
       const out = { x: 0, y: 0, visible: false };
       const inFront = stage.project(this.point, out);
       out.visible = inFront && out.x >= 0 && out.y >= 0 && out.x < this.canvas.clientWidth && out.y < this.canvas.clientHeight;

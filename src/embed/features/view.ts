@@ -1,5 +1,6 @@
 // View-mode feature: which layers draw the figures ('markers', 'skeleton', and whatever other modules
-// register through src/render/layers.ts). Attribute `view-mode`; event `viewmodechange`.
+// register through src/render/layers.ts). Attributes `view-mode`, `spread` (figures in lanes);
+// event `viewmodechange`.
 // A mode that is not registered (yet) shows the skeleton until its module registers it.
 
 import { getViewMode, listViewModes, onViewModesChanged, type ViewMode } from '../../render';
@@ -10,6 +11,8 @@ export const DEFAULT_VIEW_MODE = 'skeleton';
 
 export interface ViewApi {
   viewMode: string;
+  /** Figures side by side in lanes along X, rather than where their captures put them. */
+  spread: boolean;
   /** Registered modes, in display order. */
   readonly viewModes: ViewMode[];
 }
@@ -17,7 +20,7 @@ export interface ViewApi {
 export function ViewFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class View extends Base implements ViewApi {
     static override get observedAttributes(): string[] {
-      return [...super.observedAttributes, 'view-mode'];
+      return [...super.observedAttributes, 'view-mode', 'spread'];
     }
 
     private unsubscribeModes: (() => void) | null = null;
@@ -28,6 +31,14 @@ export function ViewFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: 
 
     set viewMode(id: string) {
       this.setAttribute('view-mode', id);
+    }
+
+    get spread(): boolean {
+      return this.hasAttribute('spread');
+    }
+
+    set spread(on: boolean) {
+      this.toggleAttribute('spread', !!on);
     }
 
     get viewModes(): ViewMode[] {
@@ -50,6 +61,7 @@ export function ViewFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: 
 
     override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
       super.attributeChangedCallback(name, old, value);
+      if (name === 'spread') this.setSpread(value !== null);
       if (name === 'view-mode' && old !== value) {
         this.applyViewMode();
         this.dispatchEvent(new Event('viewmodechange', { bubbles: true, composed: true }));
