@@ -210,6 +210,7 @@ export class FfmpegRecorder implements Recorder {
     const matrix = rawYuvMatrix(spec.format);
     // The source draws RGBA here; video chunks get it converted to I420 (GIF chunks take it as is).
     const rgba = new Uint8Array(rgbaBytes);
+    const rgba32 = new Uint32Array(rgba.buffer);
     const byBudget = framesPerChunk(rawBytes, spec.fps, this.chunkSeconds, this.chunkBytes);
     const perChunk = spec.format === 'gif' ? gifChunkFrames(byBudget, spec.fps) : byBudget;
     const meter = new ProgressMeter(frameCount, onProgress);
@@ -217,17 +218,20 @@ export class FfmpegRecorder implements Recorder {
     const ext = SEGMENT_EXTENSION[spec.format];
     meter.report(0);
 
-    /** Renders frame k into slot `slot` of `buf` (raw layout of `frameBytes` per frame). */
+    /**
+     * Renders frame k into the scratch RGBA frame, then puts it into slot `slot` of `buf` (I420 for
+     * video, RGBA for GIF). No per-frame allocation: the same scratch frame every time.
+     */
     const renderInto = async (buf: Uint8Array, slot: number, k: number, frameBytes: number, i420: boolean) => {
       setStage(`rendering frame ${k}`);
-      const target = buf.subarray(slot * frameBytes, (slot + 1) * frameBytes);
       try {
-        await source.renderFrame(k, i420 ? rgba : target);
+        await source.renderFrame(k, rgba);
       } catch (e) {
         throw new RecordError('source-failed', `Rendering frame ${k} failed: ${describe(e)}`, { cause: e });
       }
       throwIfAborted(signal);
-      if (i420) rgbaToI420(rgba, width, height, target, matrix);
+      if (i420) rgbaToI420(rgba32, width, height, buf, slot * frameBytes, matrix);
+      else buf.set(rgba, slot * frameBytes);
       await yielder.maybeYield();
       throwIfAborted(signal);
     };

@@ -27,19 +27,20 @@ export function i420Size(width: number, height: number): number {
 }
 
 /**
- * Converts one RGBA frame (top row first, alpha ignored) into `out` (I420: Y plane, then U, then V).
- * Width and height must be even; `out` must hold i420Size(width, height) bytes. Allocates nothing.
+ * Converts one RGBA frame into I420 at `out[outOffset ...]` (Y plane, then U, then V).
+ * `rgba` is the frame as 32-bit pixels (a Uint32Array over the RGBA bytes, top row first, alpha
+ * ignored): one load per pixel instead of three. Little-endian, as every browser is: R is the low byte.
+ * Width and height must be even; `out` must hold i420Size(width, height) bytes from `outOffset`.
+ * Allocates nothing.
  */
-export function rgbaToI420(rgba: Uint8Array, width: number, height: number, out: Uint8Array, matrix: YuvMatrix): void {
+export function rgbaToI420(rgba: Uint32Array, width: number, height: number, out: Uint8Array, outOffset: number, matrix: YuvMatrix): void {
   const { yr, yg, yb, ur, ug, ub, vr, vg, vb } = MATRICES[matrix];
-  // One 32-bit load per pixel instead of three byte loads. Little-endian (every browser): R is the low
-  // byte. The view must start at a multiple of 4 bytes (Uint32Array throws otherwise).
-  const px = new Uint32Array(rgba.buffer, rgba.byteOffset, width * height);
+  const px = rgba;
   const cw = width >> 1;
-  const uOffset = width * height;
+  const uOffset = outOffset + width * height;
   const vOffset = uOffset + cw * (height >> 1);
   for (let y = 0; y < height; y += 2) {
-    let i0 = y * width; // top row of the pair (pixel index = Y index)
+    let i0 = y * width; // top row of the pair (pixel index; Y index = outOffset + pixel index)
     let i1 = i0 + width; // bottom row
     let u = uOffset + (y >> 1) * cw;
     let v = vOffset + (y >> 1) * cw;
@@ -50,10 +51,10 @@ export function rgbaToI420(rgba: Uint8Array, width: number, height: number, out:
       const rb = b & 255, gb = (b >>> 8) & 255, bb = (b >>> 16) & 255;
       const rc = c & 255, gc = (c >>> 8) & 255, bc = (c >>> 16) & 255;
       const rd = d & 255, gd = (d >>> 8) & 255, bd = (d >>> 16) & 255;
-      out[i0] = ((yr * ra + yg * ga + yb * ba + 128) >> 8) + 16;
-      out[i0 + 1] = ((yr * rb + yg * gb + yb * bb + 128) >> 8) + 16;
-      out[i1] = ((yr * rc + yg * gc + yb * bc + 128) >> 8) + 16;
-      out[i1 + 1] = ((yr * rd + yg * gd + yb * bd + 128) >> 8) + 16;
+      out[outOffset + i0] = ((yr * ra + yg * ga + yb * ba + 128) >> 8) + 16;
+      out[outOffset + i0 + 1] = ((yr * rb + yg * gb + yb * bb + 128) >> 8) + 16;
+      out[outOffset + i1] = ((yr * rc + yg * gc + yb * bc + 128) >> 8) + 16;
+      out[outOffset + i1 + 1] = ((yr * rd + yg * gd + yb * bd + 128) >> 8) + 16;
       // Sums of four samples: divide by 4 * 256 = 1024.
       const r = ra + rb + rc + rd;
       const g = ga + gb + gc + gd;

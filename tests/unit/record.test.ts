@@ -146,9 +146,11 @@ describe('ffmpeg command lines', () => {
 describe('rgbaToI420', () => {
   const convert = (pixels: number[][], w: number, h: number, matrix: 'bt709' | 'bt601') => {
     const rgba = new Uint8Array(pixels.flatMap(([r, g, b]) => [r, g, b, 255]));
-    const out = new Uint8Array(i420Size(w, h));
-    rgbaToI420(rgba, w, h, out, matrix);
-    return out;
+    // Written at an offset into a larger buffer, as the recorder packs chunks: the margins stay 7.
+    const out = new Uint8Array(i420Size(w, h) + 10).fill(7);
+    rgbaToI420(new Uint32Array(rgba.buffer), w, h, out, 5, matrix);
+    expect([...out.subarray(0, 5), ...out.subarray(out.length - 5)]).toEqual(new Array(10).fill(7));
+    return out.subarray(5, out.length - 5);
   };
   it('maps white, black and primaries to the standard limited-range codes', () => {
     const solid = (rgb: number[], m: 'bt709' | 'bt601') => Array.from(convert([rgb, rgb, rgb, rgb], 2, 2, m));
