@@ -1,5 +1,7 @@
 // The muscle models (paper section 3.4) on the source models' own skeletons: formulas, volume
 // preservation of the generated meshes, frames, closed meshes, the catalogue's data checks.
+import { execFileSync } from 'node:child_process';
+import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import catalogue from '../../src/muscles/catalogue.json' with { type: 'json' };
@@ -112,6 +114,11 @@ describe('muscle catalogue', () => {
     expect(JSON.stringify(catalogue)).not.toMatch(/"body": "(l_|[a-z]+_l")/);
   });
 
+  it('is exactly what scripts/build-muscles.ts makes of the copied tables', () => {
+    const out = execFileSync(process.execPath, ['--import', 'tsx', 'scripts/build-muscles.ts', '--check'], { cwd: join(import.meta.dirname, '..', '..'), encoding: 'utf8' });
+    expect(out).toMatch(/catalogue up to date/);
+  });
+
   it('rejects a bad entry with the file, the entry and what was expected', () => {
     const bad = structuredClone(catalogue) as { muscles: Array<{ elements: Array<{ path: Array<{ at: unknown }> }> }> };
     bad.muscles[1].elements[0].path[2].at = [0, 'x', 0];
@@ -166,7 +173,7 @@ describe('packed layout', () => {
   it('corrects the tessellated ellipsoid to the analytic volume (inscribed polyhedron is smaller)', () => {
     const t = getEllipsoidTemplate();
     expect(t.unit.length).toBe(ELLIPSOID_VERTICES * 3);
-    // polyhedron volume < 4/3 pi, so the correction enlarges; for 20 x 14 it is a few percent
+    // polyhedron volume < 4/3 pi, so the correction enlarges (a few percent at our tessellation)
     expect(t.correction).toBeGreaterThan(1.01);
     expect(t.correction).toBeLessThan(1.1);
   });
