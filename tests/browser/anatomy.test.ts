@@ -1,0 +1,177 @@
+// The anatomical bones in the real player (software WebGL): front and side views of the ASF rest pose
+// and of a salsa frame, compared with committed reference images (tests/browser/reference/), plus
+// checks that do not depend on the references: bone-coloured pixels where the figure is, none in the
+// 'sticks' view, nothing fetched from another origin, no console error.
+//
+// Regenerate the references after an intended visual change (and look at them):
+//   SINEW_UPDATE_REFERENCES=1 npx vitest run --project browser tests/browser/anatomy.test.ts
+
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdtemp, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join, resolve } from 'node:path';
+import { chromium, type Browser, type Page } from 'playwright-core';
+import { build, preview, type PreviewServer } from 'vite';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { CHROMIUM_ARGS, chromiumPath, pauseAt, REPO_ROOT } from './harness';
+
+const REFERENCE_DIR = join(REPO_ROOT, 'tests/browser/reference');
+const UPDATE = process.env.SINEW_UPDATE_REFERENCES === '1';
+const VIEWPORT = { width: 480, height: 640 };
+
+let outDir = '';
+let server: PreviewServer;
+let browser: Browser;
+let base = '';
+
+beforeAll(async () => {
+  // Build the test page on its own (like the recording lab): the app's build has no such page.
+  outDir = await mkdtemp(join(tmpdir(), 'sinew-anatomy-page-'));
+  await build({
+    root: REPO_ROOT,
+    configFile: false,
+    base: './',
+    logLevel: 'warn',
+    build: {
+      outDir,
+      emptyOutDir: true,
+      target: 'es2022',
+      assetsInlineLimit: 0,
+      sourcemap: false,
+      rolldownOptions: { input: { anatomy: resolve(REPO_ROOT, 'tests/browser/pages/anatomy.html') } },
+    },
+    worker: { format: 'es' },
+  });
+  server = await preview({
+    root: REPO_ROOT,
+    configFile: false,
+    base: './',
+    logLevel: 'warn',
+    build: { outDir },
+    preview: { port: 0, host: '127.0.0.1', strictPort: false },
+  });
+  base = server.resolvedUrls!.local[0]!;
+  browser = await chromium.launch({ executablePath: chromiumPath(), headless: true, args: [...CHROMIUM_ARGS] });
+});
+
+afterAll(async () => {
+  await browser?.close();
+  await server?.close();
+  if (outDir) await rm(outDir, { recursive: true, force: true });
+});
+
+interface Shot {
+  png: Buffer;
+  requests: string[];
+  errors: string[];
+  notices: string[];
+}
+
+async function shoot(query: string, seconds: number): Promise<Shot> {
+  const page: Page = await browser.newPage({ viewport: VIEWPORT });
+  const requests: string[] = [];
+  const errors: string[] = [];
+  page.on('request', (r) => requests.push(r.url()));
+  page.on('pageerror', (e) => errors.push(String(e)));
+  page.on('console', (m) => {
+    if (m.type() === 'error') errors.push(m.text());
+  });
+  try {
+    await page.goto(new URL(`tests/browser/pages/anatomy.html?${query}`, base).href);
+    await page.waitForFunction(() => document.querySelector('sinew-player')!.figures.length > 0, null, { timeout: 60_000 });
+    if (!query.includes('view=sticks')) await page.waitForFunction(() => window.anatomyLayers > 0, null, { timeout: 60_000 });
+    await pauseAt(page, seconds);
+    await page.waitForTimeout(1200); // camera preset transition settles
+    await pauseAt(page, seconds);
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    const png = await page.screenshot();
+    const notices = await page.evaluate(() => window.anatomyNotices);
+    return { png, requests, errors, notices };
+  } finally {
+    await page.close();
+  }
+}
+
+/** Pixel statistics computed in the browser (it decodes PNG): differences to a reference, bone pixels. */
+async function analyse(png: Buffer, reference: Buffer | null): Promise<{ bone: number; amber: number; differing: number; meanDiff: number }> {
+  const page = await browser.newPage();
+  try {
+    return await page.evaluate(
+      async ([a, b]) => {
+        const pixels = async (b64: string) => {
+          const blob = await (await fetch(`data:image/png;base64,${b64}`)).blob();
+          const bmp = await createImageBitmap(blob);
+          const c = new OffscreenCanvas(bmp.width, bmp.height);
+          const g = c.getContext('2d')!;
+          g.drawImage(bmp, 0, 0);
+          return g.getImageData(0, 0, bmp.width, bmp.height).data;
+        };
+        const p = await pixels(a!);
+        // Ivory bone (#e8dcc2 lit): light, and only a little warm: blue/red above 0.72 (the stick
+        // skeleton's amber is 0.39, its joints 0.61; floor and background are dark).
+        let bone = 0;
+        let amber = 0; // the first figure's colour, #e9b35a, as the stick skeleton draws it
+        for (let i = 0; i < p.length; i += 4) {
+          const r = p[i]!, g = p[i + 1]!, bl = p[i + 2]!;
+          if (r > 100 && r >= bl && bl / r > 0.72 && g / r > 0.85) bone++;
+          if (r > 90 && bl / r < 0.5 && g / r > 0.55) amber++;
+        }
+        if (!b) return { bone, amber, differing: 0, meanDiff: 0 };
+        const q = await pixels(b);
+        if (q.length !== p.length) return { bone, amber, differing: 1, meanDiff: 255 };
+        let differing = 0;
+        let sum = 0;
+        for (let i = 0; i < p.length; i += 4) {
+          const d = Math.max(Math.abs(p[i]! - q[i]!), Math.abs(p[i + 1]! - q[i + 1]!), Math.abs(p[i + 2]! - q[i + 2]!));
+          sum += d;
+          if (d > 48) differing++;
+        }
+        return { bone, amber, differing: differing / (p.length / 4), meanDiff: sum / (p.length / 4) };
+      },
+      [png.toString('base64'), reference ? reference.toString('base64') : null] as const,
+    );
+  } finally {
+    await page.close();
+  }
+}
+
+const VIEWS = [
+  { name: 'rest-front', query: 'rest=1&cam=front', time: 0 },
+  { name: 'rest-side', query: 'rest=1&cam=side', time: 0 },
+  { name: 'salsa-front', query: 'cam=front', time: 5 },
+  { name: 'salsa-side', query: 'cam=side', time: 5 },
+];
+
+describe('anatomical bones in the player', () => {
+  for (const view of VIEWS) {
+    it(`${view.name} matches the reference image`, async () => {
+      const shot = await shoot(view.query, view.time);
+      expect(shot.errors).toEqual([]);
+      expect(shot.notices).toEqual([]);
+      const origin = new URL(base).origin;
+      expect(shot.requests.filter((u) => !u.startsWith(origin) && !u.startsWith('data:'))).toEqual([]);
+      const file = join(REFERENCE_DIR, `anatomy-${view.name}.png`);
+      if (UPDATE) {
+        mkdirSync(REFERENCE_DIR, { recursive: true });
+        writeFileSync(file, shot.png);
+      }
+      if (!existsSync(file)) throw new Error(`${file} is missing: run with SINEW_UPDATE_REFERENCES=1 and look at the images`);
+      const stats = await analyse(shot.png, readFileSync(file));
+      // The figure covers a few percent of the 480x640 view: thousands of bone pixels.
+      expect(stats.bone).toBeGreaterThan(3000);
+      // Software rendering here is deterministic; the tolerance absorbs small driver differences.
+      expect(stats.differing).toBeLessThan(0.01);
+      expect(stats.meanDiff).toBeLessThan(3);
+    });
+  }
+
+  it("draws ivory bones in 'skeleton' and the amber stick figure in 'sticks'", async () => {
+    const bones = await analyse((await shoot('cam=front', 5)).png, null);
+    const sticks = await analyse((await shoot('cam=front&view=sticks', 5)).png, null);
+    expect(bones.bone).toBeGreaterThan(3000);
+    // The sticks' pale joints and head sphere pass for bone in places; the amber limbs do not.
+    expect(sticks.bone).toBeLessThan(bones.bone * 0.3);
+    expect(sticks.amber).toBeGreaterThan(1500);
+    expect(bones.amber).toBeLessThan(sticks.amber * 0.05);
+  });
+});
