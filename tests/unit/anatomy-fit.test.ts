@@ -230,10 +230,11 @@ describe('the spine', () => {
     perFrame.sort((a, b) => a - b);
     const median = perFrame[perFrame.length >> 1]!;
     const p99 = perFrame[Math.floor(perFrame.length * 0.99)]!;
-    // Measured: median 0.6 mm, 99th percentile 7 mm; the worst frames are extreme (a 115 degree
-    // lowerback rotation in 60_08) where the ASF chain itself stretches by 9 cm.
-    expect(median).toBeLessThan(0.002);
-    expect(p99).toBeLessThan(0.012);
+    // Measured on these frames: median 0.8 mm, 99th percentile 3.2 mm, worst 5.4 mm. (The worst frame
+    // of all, in 60_08 between these samples, has a 115 degree lowerback rotation that stretches the
+    // ASF chain itself by 9 cm: 14 mm there.)
+    expect(median).toBeLessThan(0.0015);
+    expect(p99).toBeLessThan(0.006);
     expect(perFrame.length).toBeGreaterThan(700);
   });
 
