@@ -13,7 +13,7 @@
 
 import { BUNDLED_CLIPS, isBundledClipName } from './share-clips.ts';
 
-export const VIEW_MODES = ['markers', 'skeleton', 'muscles'] as const;
+export const VIEW_MODES = ['markers', 'skeleton', 'sticks', 'muscles'] as const;
 export type ViewMode = (typeof VIEW_MODES)[number];
 
 export const CAMERA_PRESETS = ['front', 'side', 'top', 'follow'] as const;
