@@ -16,6 +16,10 @@
 //   capture   renderFrameAt(s, w, h, rgba), capturePixels(), projectJoint(figure, bone)
 //   record    record({from, to, fps, width, height, format, view, camera, signal}) -> Promise<Blob>,
 //             recording; event progress; attribute recording (while it runs) — ./record-feature.ts
+//   picking   hovered, selected, pickAt(x, y), select(d), boneChannels(figure, bone); attribute
+//             picking="off"; events hover, select (detail {kind, name, label, figure, ...})
+//   notice    notices; event notice (detail {message, code, figure, file, reason}), e.g. a non-CMU
+//             skeleton drawn as sticks in the 'skeleton' view
 
 import '../render'; // registers the built-in view modes
 import { CameraFeature } from './features/camera';
@@ -23,13 +27,17 @@ import { CaptureFeature } from './features/capture';
 import { ControlsFeature } from './features/controls';
 import { KeyboardFeature } from './features/keyboard';
 import { LoadingFeature } from './features/loading';
+import { NoticeFeature } from './features/notice';
+import { PickingFeature } from './features/picking';
 import { PlaybackFeature } from './features/playback';
 import { ViewFeature } from './features/view';
 import { SinewPlayerBase } from './player-base';
 import { RecordFeature } from './record-feature';
 
 export class SinewPlayer extends RecordFeature(
-  CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase))))))),
+  NoticeFeature(
+    PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))))))),
+  ),
 ) {}
 
 export const TAG_NAME = 'sinew-player';
@@ -47,3 +55,5 @@ export type { FigureInfo } from './figures';
 export type { LoadOptions, LoadEventDetail } from './features/loading';
 export type { CapturedPixels } from './features/capture';
 export type { PlayerRecordOptions, RecordProgressDetail } from './record-feature';
+export type { PickDetail, BoneChannels, LayerPick, PickableLayer } from './features/picking';
+export type { PlayerNoticeDetail } from './features/notice';

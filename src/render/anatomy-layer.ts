@@ -52,7 +52,11 @@ export interface BoneInfo {
   index: number;
 }
 
+/** pick()'s answer, in the shape the player's picking feature expects (src/embed/features/picking.ts). */
 export interface BonePick extends BoneInfo {
+  kind: 'bone';
+  /** = mesh (what highlight() takes). */
+  name: string;
   point: Intersection['point'];
   distance: number;
 }
@@ -199,7 +203,8 @@ export class AnatomyBoneLayer implements FigureLayer {
     if (!this.object.visible) return null;
     const hit = raycaster.intersectObjects(this.meshes, false)[0];
     if (!hit) return null;
-    return { ...(hit.object.userData as BoneInfo), point: hit.point, distance: hit.distance };
+    const info = hit.object.userData as BoneInfo;
+    return { ...info, kind: 'bone', name: info.mesh, point: hit.point, distance: hit.distance };
   }
 
   dispose(): void {

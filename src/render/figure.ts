@@ -101,6 +101,16 @@ export class FigureView {
     for (const id of ids) this.ensureLayer(id);
   }
 
+  /** The built layers of the current mode, bottom to top (e.g. for picking). */
+  activeLayers(): Array<{ id: string; layer: FigureLayer }> {
+    const out: Array<{ id: string; layer: FigureLayer }> = [];
+    for (const id of this.activeIds) {
+      const layer = this.slots.get(id)?.layer;
+      if (layer) out.push({ id, layer });
+    }
+    return out;
+  }
+
   /** True when every layer of the current mode exists (async ones may still be loading). */
   get ready(): boolean {
     return this.activeIds.every((id) => this.slots.get(id)?.layer);

@@ -34,9 +34,9 @@ describe('FigureView', () => {
     }
   });
 
-  it('skeleton layer: every spindle runs from its bone start to its bone end', () => {
+  it("skeleton layer ('sticks' mode): every spindle runs from its bone start to its bone end", () => {
     const { view, pose } = figure();
-    view.setLayers(getViewMode('skeleton')!.layers);
+    view.setLayers(getViewMode('sticks')!.layers);
     computePoseAtTime(skeleton, amc, 7.5, pose);
     view.setPose(pose);
     const mesh = view.root.children.find((c) => c.name === 'skeleton') as InstancedMesh;
