@@ -20,13 +20,17 @@
 //             picking="off"; events hover, select (detail {kind, name, label, figure, ...})
 //   notice    notices; event notice (detail {message, code, figure, file, reason}), e.g. a non-CMU
 //             skeleton drawn as sticks in the 'skeleton' view
+//   loop range loopRange ([from, to] seconds or null: A-B repeat); event looprangechange
+//   clip data clipData(i) ({asfText, asf, amc, origin}), jointPositions(i, s) — for share links
 
 import '../render'; // registers the built-in view modes
 import { CameraFeature } from './features/camera';
 import { CaptureFeature } from './features/capture';
+import { ClipDataFeature } from './features/clip-data';
 import { ControlsFeature } from './features/controls';
 import { KeyboardFeature } from './features/keyboard';
 import { LoadingFeature } from './features/loading';
+import { LoopRangeFeature } from './features/loop-range';
 import { NoticeFeature } from './features/notice';
 import { PickingFeature } from './features/picking';
 import { PlaybackFeature } from './features/playback';
@@ -34,9 +38,13 @@ import { ViewFeature } from './features/view';
 import { SinewPlayerBase } from './player-base';
 import { RecordFeature } from './record-feature';
 
-export class SinewPlayer extends RecordFeature(
-  NoticeFeature(
-    PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))))))),
+export class SinewPlayer extends ClipDataFeature(
+  LoopRangeFeature(
+    RecordFeature(
+      NoticeFeature(
+        PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))))))),
+      ),
+    ),
   ),
 ) {}
 
@@ -57,3 +65,5 @@ export type { CapturedPixels } from './features/capture';
 export type { PlayerRecordOptions, RecordProgressDetail } from './record-feature';
 export type { PickDetail, BoneChannels, LayerPick, PickableLayer } from './features/picking';
 export type { PlayerNoticeDetail } from './features/notice';
+export type { LoopRange } from './features/loop-range';
+export type { ClipInputWithOrigin, FigureClipData, FigureOrigin } from './features/clip-data';
