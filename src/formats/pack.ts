@@ -667,3 +667,30 @@ export async function packClipForLink(
   if (data.length <= budgetChars) return { ok: true, data, chars: data.length };
   return { ok: false, chars: data.length, budgetChars, fit: await maxFramesForLink(asfText, asf, amc, fromFrame, budgetChars, opts) };
 }
+
+// ---------------------------------------------------------------------------------------------
+// Back to text
+
+/**
+ * The AMC text of a motion (`:RADIANS`, so no unit conversion): every value printed as the
+ * shortest decimal that reads back to the same float32, frame numbers as stored. parseAmc of the
+ * result with `asf` gives the same data exactly, so an unpacked clip can go through any loader that
+ * reads files (the player's load() takes text). Rotations radians, translations file units.
+ */
+export function formatAmcText(asf: AsfData, amc: AmcData): string {
+  const C = amc.channelCount;
+  const lines: string[] = [`# ${amc.fileName}: ${amc.frameCount} frames at ${amc.frameRate} Hz (written by Sinew)`, ':FULLY-SPECIFIED', ':RADIANS'];
+  const names = amc.layout.map((g) => (g.boneIndex < 0 ? 'root' : asf.bones[g.boneIndex]?.name ?? g.bone));
+  for (let f = 0; f < amc.frameCount; f++) {
+    lines.push(String(amc.frameNumbers[f]));
+    const row = f * C;
+    for (let g = 0; g < amc.layout.length; g++) {
+      const group = amc.layout[g];
+      let line = names[g];
+      for (let k = 0; k < group.dof.length; k++) line += ` ${String(amc.data[row + group.offset + k])}`;
+      lines.push(line);
+    }
+  }
+  lines.push('');
+  return lines.join('\n');
+}

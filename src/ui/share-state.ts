@@ -13,6 +13,7 @@
 
 import { BUNDLED_CLIPS, isBundledClipName } from './share-clips.ts';
 
+/** View modes a link may name unless told otherwise (the player's registered modes, in the page). */
 export const VIEW_MODES = ['markers', 'skeleton', 'sticks', 'muscles'] as const;
 export type ViewMode = (typeof VIEW_MODES)[number];
 
@@ -46,7 +47,8 @@ export interface ShareState {
   t?: number;
   /** Playback rate, SPEED_MIN..SPEED_MAX. */
   speed?: number;
-  view?: ViewMode;
+  /** A view mode id (one of ParseShareUrlOptions.viewModes, VIEW_MODES unless told otherwise). */
+  view?: string;
   cam?: CameraState;
   /** Loop range, seconds, from < to. */
   loop?: { from: number; to: number };
@@ -100,6 +102,8 @@ export interface ParseShareUrlOptions {
   baseHref?: string;
   /** The colour modes the app knows. Defaults to DEFAULT_COLOR_MODES. */
   colorModes?: readonly string[];
+  /** The view modes the player has (its `viewModes` ids). Defaults to VIEW_MODES. */
+  viewModes?: readonly string[];
 }
 
 // Precision kept in the URL. Parsing rounds the same way, so parse -> format -> parse is stable.
@@ -260,7 +264,7 @@ function formatCamera(cam: CameraState): string {
   return `orbit:${v.map((n) => formatNumber(n, ORBIT_DECIMALS)).join(',')}`;
 }
 
-function parseFragment(fragment: string, colorModes: readonly string[], errors: ShareUrlError[]): ShareState {
+function parseFragment(fragment: string, colorModes: readonly string[], viewModes: readonly string[], errors: ShareUrlError[]): ShareState {
   const state: ShareState = {};
   const seen = new Set<string>();
   if (fragment === '') return state;
@@ -297,8 +301,8 @@ function parseFragment(fragment: string, colorModes: readonly string[], errors: 
         break;
       }
       case 'view':
-        if ((VIEW_MODES as readonly string[]).includes(value)) state.view = value as ViewMode;
-        else bad(`"${shorten(value)}" is not a view; expected ${VIEW_MODES.join(', ')}`);
+        if (viewModes.includes(value)) state.view = value;
+        else bad(`"${shorten(value)}" is not a view; expected ${viewModes.join(', ')}`);
         break;
       case 'cam': {
         const cam = parseCamera(value);
@@ -363,7 +367,7 @@ export function parseShareUrl(href: string, options: ParseShareUrlOptions = {}):
   const { query, fragment } = splitHref(pageHref);
   const baseHref = options.baseHref ?? pageHref;
   const sources: ClipSource[] = parseQuery(query, pageHref, baseHref, errors);
-  const state = parseFragment(fragment, options.colorModes ?? DEFAULT_COLOR_MODES, errors);
+  const state = parseFragment(fragment, options.colorModes ?? DEFAULT_COLOR_MODES, options.viewModes ?? VIEW_MODES, errors);
   for (const data of state.data ?? []) sources.push({ kind: 'packed', data });
   return { sources, state, errors };
 }
@@ -384,7 +388,7 @@ export function formatFragment(state: ShareState): string {
   const parts: string[] = [];
   if (state.t !== undefined) parts.push(`t=${formatNumber(state.t, TIME_DECIMALS)}`);
   if (state.speed !== undefined) parts.push(`speed=${formatNumber(state.speed, SPEED_DECIMALS)}`);
-  if (state.view !== undefined) parts.push(`view=${state.view}`);
+  if (state.view !== undefined) parts.push(`view=${encodeValue(state.view)}`);
   if (state.cam !== undefined) parts.push(`cam=${formatCamera(state.cam)}`);
   if (state.loop !== undefined) {
     parts.push(`loop=${formatNumber(state.loop.from, TIME_DECIMALS)}-${formatNumber(state.loop.to, TIME_DECIMALS)}`);
