@@ -1,6 +1,7 @@
 // Camera feature: presets (front / side / top / follow), the paper's arrow-key view rotation, and
-// the orbit as numbers. Attribute `camera-preset`; event `camerachange` (preset chosen, transition
-// or user orbit finished).
+// the orbit as numbers. Attribute `camera` (a preset, or `orbit:<azimuthDeg>,<elevationDeg>,
+// <distance>,<tx>,<ty>,<tz>` as in share links; the older name `camera-preset` is an alias); event
+// `camerachange` (preset chosen, transition or user orbit finished).
 
 import { isCameraPreset, type CameraPreset, type Orbit, type Stage } from '../../render';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
@@ -12,12 +13,24 @@ export interface CameraApi {
   /** Rotate the view about the subject by whole steps (15 degrees around, 10 degrees up/down). */
   rotateView(azimuthSteps: number, elevationSteps: number): void;
   cameraOrbit: Orbit | null;
+  /** The `camera` attribute: a preset name or 'orbit:...' text; '' once the user orbited away. */
+  camera: string;
+}
+
+/** `orbit:az,el,distance,tx,ty,tz` (degrees, metres) -> Orbit, or null when it is not one. */
+export function parseOrbitText(text: string | null): Orbit | null {
+  if (!text || !text.startsWith('orbit:')) return null;
+  const n = text.slice(6).split(',').map((v) => (v.trim() === '' ? NaN : Number(v)));
+  if (n.length !== 6 || !n.every(Number.isFinite)) return null;
+  const [azimuthDeg, elevationDeg, distance, x, y, z] = n as [number, number, number, number, number, number];
+  if (elevationDeg < -90 || elevationDeg > 90 || !(distance > 0)) return null;
+  return { azimuthDeg, elevationDeg, distance, target: [x, y, z] };
 }
 
 export function CameraFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class Camera extends Base implements CameraApi {
     static override get observedAttributes(): string[] {
-      return [...super.observedAttributes, 'camera-preset'];
+      return [...super.observedAttributes, 'camera', 'camera-preset'];
     }
 
     /** Applied when the stage exists and something is loaded. */
@@ -26,19 +39,28 @@ export function CameraFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base
 
     get cameraPreset(): CameraPreset | null {
       if (this.stage) return this.stage.rig.preset;
-      const a = this.getAttribute('camera-preset');
+      const a = this.getAttribute('camera');
       return isCameraPreset(a) ? a : null;
     }
 
     set cameraPreset(preset: CameraPreset | null) {
-      if (preset === null) this.removeAttribute('camera-preset');
+      if (preset === null) this.removeAttribute('camera');
       else this.setCameraPreset(preset);
+    }
+
+    get camera(): string {
+      return this.getAttribute('camera') ?? '';
+    }
+
+    set camera(value: string) {
+      if (value) this.setAttribute('camera', value);
+      else this.removeAttribute('camera');
     }
 
     setCameraPreset(preset: CameraPreset, options: { instant?: boolean } = {}): void {
       if (!isCameraPreset(preset)) throw new TypeError(`Unknown camera preset '${preset}' (front, side, top, follow)`);
-      if (this.getAttribute('camera-preset') !== preset) {
-        this.setAttribute('camera-preset', preset); // attributeChangedCallback applies it
+      if (this.getAttribute('camera') !== preset) {
+        this.setAttribute('camera', preset); // attributeChangedCallback applies it
         if (!options.instant) return;
       }
       this.applyPreset(preset, options.instant === true);
@@ -57,7 +79,7 @@ export function CameraFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base
 
     set cameraOrbit(orbit: Orbit | null) {
       if (!orbit) return;
-      this.removeAttribute('camera-preset');
+      this.removeAttribute('camera');
       if (!this.stage) {
         this.pendingOrbit = orbit;
         return;
@@ -68,14 +90,26 @@ export function CameraFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base
 
     override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
       super.attributeChangedCallback(name, old, value);
-      if (name === 'camera-preset' && old !== value && isCameraPreset(value)) this.applyPreset(value, false);
+      // The alias only forwards: `camera` is the one the element reads.
+      if (name === 'camera-preset' && value !== null && value !== this.getAttribute('camera')) this.setAttribute('camera', value);
+      if (name !== 'camera' || old === value) return;
+      if (isCameraPreset(value)) this.applyPreset(value, false);
+      else {
+        const orbit = parseOrbitText(value);
+        if (orbit && this.stage && this.playerFigures.length > 0) {
+          this.stage.rig.setOrbit(orbit);
+          this.emitChange();
+          this.requestRender();
+        } else if (orbit) this.pendingOrbit = orbit; // applied by frame() once there is a scene
+      }
     }
 
     protected override stageCreated(stage: Stage): void {
       super.stageCreated(stage);
       stage.controls.addEventListener('end', () => {
         // After a drag the preset attribute no longer describes the view (follow excepted).
-        if (stage.rig.preset === null && this.hasAttribute('camera-preset')) this.removeAttribute('camera-preset');
+        if (stage.rig.preset === null && this.hasAttribute('camera')) this.removeAttribute('camera');
+        if (stage.rig.preset === null) this.removeAttribute('camera-preset');
         this.emitChange();
       });
       this.frame(true);
@@ -92,7 +126,7 @@ export function CameraFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base
       const stage = this.stage;
       if (!stage || this.framed || this.playerFigures.length === 0) return;
       this.framed = true;
-      const preset = this.getAttribute('camera-preset');
+      const preset = this.getAttribute('camera');
       if (this.pendingOrbit) {
         stage.rig.setOrbit(this.pendingOrbit, instant);
         this.pendingOrbit = null;

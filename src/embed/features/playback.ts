@@ -1,8 +1,8 @@
 // Playback feature: play/pause/seek/step, speed and loop, shown by wall-clock time at the clip's
 // true rate (a 120 Hz take is sampled at the display's frame times by computePoseAtTime, never one
 // frame per render tick).
-// Attributes: `autoplay`, `loop`, `playback-rate`. Events: `play`, `pause`, `timeupdate`, `ended`,
-// `ratechange`, `loopchange`.
+// Attributes: `autoplay`, `loop`, `speed` (reflects playbackRate). Events: `play`, `pause`,
+// `timeupdate`, `ended`, `ratechange`, `loopchange`.
 
 import { PlaybackClock } from '../clock';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
@@ -23,13 +23,15 @@ export interface PlaybackApi {
   readonly currentFrame: number;
   readonly paused: boolean;
   playbackRate: number;
+  /** Same as playbackRate (the `speed` attribute's property). */
+  speed: number;
   loop: boolean;
 }
 
 export function PlaybackFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class Playback extends Base implements PlaybackApi {
     static override get observedAttributes(): string[] {
-      return [...super.observedAttributes, 'loop', 'playback-rate'];
+      return [...super.observedAttributes, 'loop', 'speed'];
     }
 
     private readonly clock = new PlaybackClock();
@@ -78,8 +80,17 @@ export function PlaybackFeature<T extends PlayerConstructor<SinewPlayerBase>>(Ba
       const r = Math.min(MAX_RATE, Math.max(MIN_RATE, Number(rate) || 1));
       if (r === this.clock.rate) return;
       this.clock.setRate(r, performance.now());
+      if (this.getAttribute('speed') !== String(r)) this.setAttribute('speed', String(r));
       this.emit('ratechange');
       this.requestRender();
+    }
+
+    get speed(): number {
+      return this.playbackRate;
+    }
+
+    set speed(rate: number) {
+      this.playbackRate = rate;
     }
 
     get loop(): boolean {
@@ -135,7 +146,7 @@ export function PlaybackFeature<T extends PlayerConstructor<SinewPlayerBase>>(Ba
           this.emit('loopchange');
           this.requestRender();
         }
-      } else if (name === 'playback-rate' && value !== null) {
+      } else if (name === 'speed' && value !== null) {
         this.playbackRate = Number(value);
       }
     }

@@ -1,6 +1,6 @@
 // View-mode feature: which layers draw the figures ('markers', 'skeleton', and whatever other modules
-// register through src/render/layers.ts). Attributes `view-mode`, `spread` (figures in lanes);
-// event `viewmodechange`.
+// register through src/render/layers.ts). Attributes `view` (reflects `viewMode` / `view`; the older
+// name `view-mode` still works as an alias), `spread` (figures in lanes); event `viewmodechange`.
 // A mode that is not registered (yet) shows the skeleton until its module registers it.
 
 import { getViewMode, listViewModes, onViewModesChanged, type ViewMode } from '../../render';
@@ -11,6 +11,8 @@ export const DEFAULT_VIEW_MODE = 'skeleton';
 
 export interface ViewApi {
   viewMode: string;
+  /** Same as viewMode (the `view` attribute's property). */
+  view: string;
   /** Figures side by side in lanes along X, rather than where their captures put them. */
   spread: boolean;
   /** Registered modes, in display order. */
@@ -20,17 +22,25 @@ export interface ViewApi {
 export function ViewFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class View extends Base implements ViewApi {
     static override get observedAttributes(): string[] {
-      return [...super.observedAttributes, 'view-mode', 'spread'];
+      return [...super.observedAttributes, 'view', 'view-mode', 'spread'];
     }
 
     private unsubscribeModes: (() => void) | null = null;
 
     get viewMode(): string {
-      return this.getAttribute('view-mode') || DEFAULT_VIEW_MODE;
+      return this.getAttribute('view') || DEFAULT_VIEW_MODE;
     }
 
     set viewMode(id: string) {
-      this.setAttribute('view-mode', id);
+      this.setAttribute('view', id);
+    }
+
+    get view(): string {
+      return this.viewMode;
+    }
+
+    set view(id: string) {
+      this.viewMode = id;
     }
 
     get spread(): boolean {
@@ -62,7 +72,9 @@ export function ViewFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: 
     override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
       super.attributeChangedCallback(name, old, value);
       if (name === 'spread') this.setSpread(value !== null);
-      if (name === 'view-mode' && old !== value) {
+      // The alias only forwards: `view` is the one the element reads.
+      if (name === 'view-mode' && value !== null && value !== this.getAttribute('view')) this.setAttribute('view', value);
+      if (name === 'view' && old !== value) {
         this.applyViewMode();
         this.dispatchEvent(new Event('viewmodechange', { bubbles: true, composed: true }));
       }
