@@ -36,12 +36,18 @@ export async function recordBenchSuite(log: (line: string) => void = () => {}): 
       const size = `${width}x${height}`;
       const args = [width, height, frames] as const;
       const samples = { render: [] as number[], encode: [] as number[], export: [] as number[], webcodecs: [] as number[] };
+      const ms = (t: object | null) =>
+        t ? Object.entries(t).map(([k, v]) => `${k.replace(/Ms$/, '')} ${Math.round(v as number)}`).join(', ') : '';
       // Interleaved rounds: each kind sees the same mix of machine load.
       for (let round = 0; round < ROUNDS; round++) {
         samples.render.push(await lab.page.evaluate(([w, h, n]) => window.recordLab.benchRender(w, h, n), args));
-        samples.encode.push(await lab.page.evaluate(([w, h, n]) => window.recordLab.benchEncode(w, h, n), args));
-        samples.export.push(await lab.page.evaluate(([w, h, n]) => window.recordLab.benchExport(w, h, n, 'ffmpeg'), args));
-        samples.webcodecs.push(await lab.page.evaluate(([w, h, n]) => window.recordLab.benchExport(w, h, n, 'webcodecs'), args));
+        const enc = await lab.page.evaluate(([w, h, n]) => window.recordLab.benchEncode(w, h, n), args);
+        samples.encode.push(enc.fps);
+        const exp = await lab.page.evaluate(([w, h, n]) => window.recordLab.benchExport(w, h, n, 'ffmpeg'), args);
+        samples.export.push(exp.fps);
+        const wc = await lab.page.evaluate(([w, h, n]) => window.recordLab.benchExport(w, h, n, 'webcodecs'), args);
+        samples.webcodecs.push(wc.fps);
+        log(`  ${size} round ${round + 1}: export ms: ${ms(exp.timings)} | webcodecs ms: ${ms(wc.timings)}`);
       }
       const render = add(`render ${size}`, samples.render);
       const encode = add(`encode h264 ${size}`, samples.encode);

@@ -132,6 +132,27 @@ export function framesPerChunk(frameBytes: number, fps: number, seconds = 1, bud
 }
 
 /**
+ * Sizes of the chunks of a recording of `frameCount` frames with full chunks of `perChunk`: small
+ * first (the encoder starts after a few frames instead of a whole chunk) and small last (after the
+ * last frame is rendered, only a few frames are left to encode), full in between. E.g. 150 frames,
+ * 30 per chunk: 8, 16, 30, 30, 30, 12, 16, 8. The idle head and tail of the pipeline shrink from a
+ * chunk each to a quarter of one.
+ */
+export function chunkSizes(frameCount: number, perChunk: number): number[] {
+  const q = Math.min(perChunk, Math.max(4, Math.ceil(perChunk / 4)));
+  const sizes: number[] = [];
+  for (let start = 0, i = 0; start < frameCount; i++) {
+    const left = frameCount - start;
+    const rampUp = Math.min(perChunk, q * 2 ** i);
+    // Keep 3q frames for a tail of [2q, q]; below that, finish with chunks of at most 2q and q.
+    const size = left <= q ? left : left <= 3 * q ? Math.min(perChunk, 2 * q, left - q) : Math.min(rampUp, left - 3 * q);
+    sizes.push(size);
+    start += size;
+  }
+  return sizes;
+}
+
+/**
  * GIF chunks hold a whole number of centiseconds (GIF delays are centiseconds, and ffmpeg rounds
  * each segment's timeline from its own start): a multiple of fps / gcd(fps, 100) frames, e.g. 6 at
  * 24 fps, 3 at 30 fps. Then the joined segments keep exact time.

@@ -19,6 +19,7 @@ import {
   SEGMENT_EXTENSION,
   concatArgs,
   concatList,
+  chunkSizes,
   framesPerChunk,
   gifChunkFrames,
   rawFrameBytes,
@@ -50,6 +51,23 @@ export interface FfmpegRecorderOptions {
   chunkSeconds?: number;
   /** Terminate the idle ffmpeg worker after this long, to give its memory back (default 60 s). */
   idleMs?: number;
+}
+
+/**
+ * Where the wall time of the last video recording went (for the bench, and for anyone asking "why
+ * is it slow here"). Rendering and encoding overlap, so renderMs + encodeMs can exceed totalMs.
+ */
+export interface FfmpegRunTimings {
+  totalMs: number;
+  /** Main thread: FrameSource.renderFrame plus the I420 conversion. */
+  renderMs: number;
+  /** Main thread waiting for the encoder to take the next chunk (rendering was ahead). */
+  waitMs: number;
+  /** ffmpeg worker busy with segments (write + encode + delete). */
+  encodeMs: number;
+  /** After the last frame was rendered: waiting for the last segment, joining, reading, checking. */
+  finishMs: number;
+  segments: number;
 }
 
 const LOAD_TIMEOUT_MS = 120_000;
@@ -141,6 +159,8 @@ function asRecordError(e: unknown, what: string): RecordError {
 }
 
 export class FfmpegRecorder implements Recorder {
+  /** Timings of the last successful video recording (see FfmpegRunTimings). */
+  lastTimings: FfmpegRunTimings | null = null;
   private session: FfmpegSession | null = null;
   private idleTimer: ReturnType<typeof setTimeout> | undefined;
   /** One recording at a time per instance: ffmpeg.wasm runs one command at a time. */
@@ -217,6 +237,8 @@ export class FfmpegRecorder implements Recorder {
     const yielder = new Yielder();
     const ext = SEGMENT_EXTENSION[spec.format];
     meter.report(0);
+    const t0 = performance.now();
+    const timings: FfmpegRunTimings = { totalMs: 0, renderMs: 0, waitMs: 0, encodeMs: 0, finishMs: 0, segments: 0 };
 
     /**
      * Renders frame k into the scratch RGBA frame, then puts it into slot `slot` of `buf` (I420 for
@@ -224,6 +246,7 @@ export class FfmpegRecorder implements Recorder {
      */
     const renderInto = async (buf: Uint8Array, slot: number, k: number, frameBytes: number, i420: boolean) => {
       setStage(`rendering frame ${k}`);
+      const r0 = performance.now();
       try {
         await source.renderFrame(k, rgba);
       } catch (e) {
@@ -232,6 +255,7 @@ export class FfmpegRecorder implements Recorder {
       throwIfAborted(signal);
       if (i420) rgbaToI420(rgba32, width, height, buf, slot * frameBytes, matrix);
       else buf.set(rgba, slot * frameBytes);
+      timings.renderMs += performance.now() - r0;
       await yielder.maybeYield();
       throwIfAborted(signal);
     };
@@ -262,6 +286,7 @@ export class FfmpegRecorder implements Recorder {
     let encodeError: unknown = null;
 
     const encodeChunk = async (chunk: Uint8Array, frames: number, index: number) => {
+      const e0 = performance.now();
       const raw = `chunk${index}.raw`;
       const seg = `seg${String(index).padStart(5, '0')}.${ext}`;
       const what = `encoding frames ${encodedFrames}-${encodedFrames + frames - 1}`;
@@ -285,10 +310,14 @@ export class FfmpegRecorder implements Recorder {
       }
       encodedFrames += frames;
       meter.report(encodedFrames);
+      timings.encodeMs += performance.now() - e0;
+      timings.segments++;
     };
 
-    for (let first = 0, index = 0; first < frameCount; first += perChunk, index++) {
-      const frames = Math.min(perChunk, frameCount - first);
+    // Video: small chunks at both ends (pipeline head/tail); GIF: whole-centisecond chunks throughout.
+    const sizes = spec.format === 'gif' ? Array.from({ length: Math.ceil(frameCount / perChunk) }, (_, i) => Math.min(perChunk, frameCount - i * perChunk)) : chunkSizes(frameCount, perChunk);
+    for (let first = 0, index = 0; index < sizes.length; first += sizes[index], index++) {
+      const frames = sizes[index];
       // A fresh buffer per chunk: the previous one now belongs to the ffmpeg worker.
       const chunk = new Uint8Array(frames * rawBytes);
       for (let i = 0; i < frames; i++) {
@@ -297,20 +326,29 @@ export class FfmpegRecorder implements Recorder {
         meter.renderedUpTo(first + i + 1);
       }
       setStage(`waiting for the encoder`);
+      const w0 = performance.now();
       await encoding;
+      timings.waitMs += performance.now() - w0;
       encoding = encodeChunk(chunk, frames, index);
       encoding.catch((e: unknown) => {
         encodeError = e;
       });
       segments.push(`seg${String(index).padStart(5, '0')}.${ext}`);
     }
+    const f0 = performance.now();
     await encoding;
+    const finish = () => {
+      timings.finishMs = performance.now() - f0;
+      timings.totalMs = performance.now() - t0;
+      this.lastTimings = timings;
+    };
 
     if (spec.format === 'gif') {
       setStage('joining the GIF segments');
       const joined = joinGifs(gifSegments);
       checkMediaInfo(joined, width, height, frameCount);
       meter.report(frameCount);
+      finish();
       return new Blob(joined.parts as Uint8Array<ArrayBuffer>[], { type: RECORD_MIME.gif });
     }
 
@@ -332,6 +370,7 @@ export class FfmpegRecorder implements Recorder {
     const bytes = await session.read(output, signal);
     verifyRecording(spec.format, bytes, width, height, frameCount);
     meter.report(frameCount);
+    finish();
     return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: RECORD_MIME[spec.format] });
   }
 

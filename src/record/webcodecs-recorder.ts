@@ -54,7 +54,20 @@ export async function webCodecsCodecFor(options: RecordOptions, width: number, h
   return null;
 }
 
+/** Where the wall time of the last recording went (bench diagnostics). */
+export interface WebCodecsRunTimings {
+  totalMs: number;
+  /** FrameSource.renderFrame. */
+  renderMs: number;
+  /** Building the VideoFrame and waiting for the encoder to accept it (backpressure). */
+  addMs: number;
+  /** Flushing the encoder and writing the container. */
+  finishMs: number;
+}
+
 export class WebCodecsRecorder implements Recorder {
+  lastTimings: WebCodecsRunTimings | null = null;
+
   async record(options: RecordOptions, source: FrameSource, onProgress: RecordProgressListener, signal?: AbortSignal): Promise<Blob> {
     const { width, height, frameCount } = source;
     validateRecordRequest(options, width, height, frameCount);
@@ -100,15 +113,20 @@ export class WebCodecsRecorder implements Recorder {
     };
     signal?.addEventListener('abort', abortNow, { once: true });
     meter.report(0);
+    const t0 = performance.now();
+    const timings: WebCodecsRunTimings = { totalMs: 0, renderMs: 0, addMs: 0, finishMs: 0 };
     try {
       await output.start();
       for (let k = 0; k < frameCount; k++) {
+        const r0 = performance.now();
         try {
           await source.renderFrame(k, pixels);
         } catch (e) {
           throw new RecordError('source-failed', `Rendering frame ${k} failed: ${e instanceof Error ? e.message : String(e)}`, { cause: e });
         }
         throwIfAborted(signal);
+        const a0 = performance.now();
+        timings.renderMs += a0 - r0;
         const sample = new VideoSample(pixels, {
           format: 'RGBX',
           codedWidth: width,
@@ -122,18 +140,23 @@ export class WebCodecsRecorder implements Recorder {
         } finally {
           sample.close();
         }
+        timings.addMs += performance.now() - a0;
         meter.renderedUpTo(k + 1);
         await yielder.maybeYield();
         throwIfAborted(signal);
       }
       videoSource.close();
+      const f0 = performance.now();
       await guarded(output.finalize(), 'finishing the file', 120_000, signal);
+      timings.finishMs = performance.now() - f0;
       finished = true;
       const buffer = output.target.buffer;
       if (!buffer) throw new RecordError('encoder-failed', 'The muxer produced no file');
       const bytes = new Uint8Array(buffer);
       verifyRecording(format, bytes, width, height, frameCount);
       meter.report(frameCount);
+      timings.totalMs = performance.now() - t0;
+      this.lastTimings = timings;
       return new Blob([bytes], { type: RECORD_MIME[format] });
     } catch (e) {
       finished = true;

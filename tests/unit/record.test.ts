@@ -8,6 +8,7 @@ import {
   concatList,
   framesPerChunk,
   paletteSampleFrames,
+  chunkSizes,
   gifChunkFrames,
   rawFrameBytes,
   rawYuvMatrix,
@@ -132,6 +133,25 @@ describe('ffmpeg command lines', () => {
     expect(framesPerChunk(big, 60) * big).toBeLessThanOrEqual(budget);
     expect(framesPerChunk(4000 * 4000 * 4, 30, 1, 1)).toBe(1);
     expect(framesPerChunk(100, 24, 0.1)).toBe(8);
+  });
+  it('plans small chunks at both ends of the pipeline, full ones between', () => {
+    expect(chunkSizes(150, 30)).toEqual([8, 16, 30, 30, 30, 12, 16, 8]);
+    expect(chunkSizes(5, 30)).toEqual([5]);
+    expect(chunkSizes(1, 1)).toEqual([1]);
+    fc.assert(
+      fc.property(fc.integer({ min: 1, max: 4000 }), fc.integer({ min: 1, max: 300 }), (n, per) => {
+        const sizes = chunkSizes(n, per);
+        expect(sizes.reduce((a, b) => a + b, 0)).toBe(n);
+        const q = Math.min(per, Math.max(4, Math.ceil(per / 4)));
+        for (const s of sizes) {
+          expect(s).toBeGreaterThan(0);
+          expect(s).toBeLessThanOrEqual(per);
+        }
+        // Short recordings (under 3 small chunks) may start with up to 2q.
+        expect(sizes[0]).toBeLessThanOrEqual(n > 3 * q ? q : 2 * q);
+        expect(sizes.at(-1)!).toBeLessThanOrEqual(q);
+      }),
+    );
   });
   it('spreads palette samples over the whole recording', () => {
     expect(paletteSampleFrames(1)).toEqual([0]);

@@ -35,6 +35,8 @@ import {
   type RecordProgress,
 } from '../../../src/record/index.ts';
 import { RecordFeature, type PlayerRecordOptions } from '../../../src/embed/record-feature.ts';
+import { FfmpegRecorder, type FfmpegRunTimings } from '../../../src/record/ffmpeg-recorder.ts';
+import { WebCodecsRecorder, type WebCodecsRunTimings } from '../../../src/record/webcodecs-recorder.ts';
 import { openRecordDialog } from '../../../src/ui/record-dialog.ts';
 
 /** Bits of the time stamp: clip milliseconds, 16 bits = up to 65.5 s. */
@@ -467,18 +469,26 @@ async function benchRender(width: number, height: number, frames: number): Promi
   return frames / ((performance.now() - t0) / 1000);
 }
 
+/** The bench's own recorders, to read their timings (same code as createRecorder() uses). */
+const benchFfmpeg = new FfmpegRecorder();
+const benchWebCodecs = new WebCodecsRecorder();
+
 /** Loads ffmpeg.wasm (and compiles the core) outside the timed part. */
 async function warmUpFfmpeg(width: number, height: number): Promise<void> {
-  const r = await record({ format: 'mp4', fps: 30, width, height, seconds: 0.2, encoder: 'ffmpeg' });
-  if (!r.ok) throw new Error(`warm-up recording failed: ${r.error?.message}`);
-  blobs.delete(r.id!);
+  const source = syntheticSource(width, height, 0, 0.2, 30);
+  await benchFfmpeg.record({ format: 'mp4', fps: 30 }, source, () => {});
+}
+
+export interface BenchResult {
+  fps: number;
+  timings: FfmpegRunTimings | WebCodecsRunTimings | null;
 }
 
 /**
- * Encode-only: the recorder (forced to ffmpeg.wasm, H.264) fed `frames` frames copied from a ring of
- * 30 pre-rendered ones, so rendering costs nothing but a copy.
+ * Encode-only: the ffmpeg.wasm recorder (H.264) fed `frames` frames copied from a ring of 30
+ * pre-rendered ones, so rendering costs nothing but a copy.
  */
-async function benchEncode(width: number, height: number, frames: number): Promise<number> {
+async function benchEncode(width: number, height: number, frames: number): Promise<BenchResult> {
   await warmUpFfmpeg(width, height);
   const frameBytes = width * height * 4;
   const ringSize = Math.min(30, frames);
@@ -492,17 +502,18 @@ async function benchEncode(width: number, height: number, frames: number): Promi
     renderFrame: (k, target) => target.set(ring.subarray((k % ringSize) * frameBytes, ((k % ringSize) + 1) * frameBytes)),
   };
   const t0 = performance.now();
-  await recorder.record({ format: 'mp4', fps: 30, encoder: 'ffmpeg' }, source, () => {});
-  return frames / ((performance.now() - t0) / 1000);
+  await benchFfmpeg.record({ format: 'mp4', fps: 30 }, source, () => {});
+  return { fps: frames / ((performance.now() - t0) / 1000), timings: benchFfmpeg.lastTimings };
 }
 
 /** Whole export: render + read back + encode, as a user's recording runs. */
-async function benchExport(width: number, height: number, frames: number, encoder: 'ffmpeg' | 'webcodecs'): Promise<number> {
+async function benchExport(width: number, height: number, frames: number, encoder: 'ffmpeg' | 'webcodecs'): Promise<BenchResult> {
+  const source = syntheticSource(width, height, 0, frames / 30, 30);
+  const rec = encoder === 'ffmpeg' ? benchFfmpeg : benchWebCodecs;
   if (encoder === 'ffmpeg') await warmUpFfmpeg(width, height);
-  const r = await record({ format: 'mp4', fps: 30, width, height, seconds: frames / 30, encoder });
-  if (!r.ok) throw new Error(`export failed: ${r.error?.message}`);
-  blobs.delete(r.id!);
-  return frames / (r.ms / 1000);
+  const t0 = performance.now();
+  await rec.record({ format: 'mp4', fps: 30 }, source, () => {});
+  return { fps: frames / ((performance.now() - t0) / 1000), timings: rec.lastTimings };
 }
 
 const lab = {
