@@ -52,6 +52,9 @@ export interface LoadedClip {
 
 export const DEFAULT_FRAME_RATE = 120;
 
+/** Bytes read of one source so far; `total` is 0 when the server did not say (no Content-Length). */
+export type SourceProgress = (loaded: number, total: number) => void;
+
 interface NamedText {
   name: string;
   text: string;
@@ -72,7 +75,7 @@ function baseName(path: string): string {
   }
 }
 
-export async function readSource(source: SourceInput, fallbackName: string, signal?: AbortSignal): Promise<NamedText> {
+export async function readSource(source: SourceInput, fallbackName: string, signal?: AbortSignal, onProgress?: SourceProgress): Promise<NamedText> {
   if (typeof source === 'string' && isInlineText(source)) return { name: fallbackName, text: source };
   if (typeof source === 'string' || source instanceof URL) {
     const url = new URL(String(source), document.baseURI);
@@ -86,17 +89,42 @@ export async function readSource(source: SourceInput, fallbackName: string, sign
     if (!response.ok) {
       throw loadError('fetch', 'http-status', baseName(url.pathname), `Could not fetch ${url.href}: HTTP ${response.status} ${response.statusText}`.trim());
     }
-    return { name: baseName(url.pathname) || fallbackName, text: await response.text() };
+    const name = baseName(url.pathname) || fallbackName;
+    if (!onProgress || !response.body) return { name, text: await response.text() };
+    return { name, text: await readWithProgress(response, onProgress) };
   }
   if (typeof Blob !== 'undefined' && source instanceof Blob) {
     const name = (source as File).name || fallbackName;
-    return { name, text: await source.text() };
+    const text = await source.text();
+    onProgress?.(source.size, source.size);
+    return { name, text };
   }
   if (source && typeof source === 'object' && typeof (source as { text?: unknown }).text === 'string') {
     const s = source as { name?: string; text: string };
     return { name: s.name || fallbackName, text: s.text };
   }
   throw loadError('input', 'bad-input', '', `Not a file, URL or text: ${Object.prototype.toString.call(source)}`);
+}
+
+/** The body as text, reporting bytes as they arrive (a 10 MB take over a slow link takes a while). */
+async function readWithProgress(response: Response, onProgress: SourceProgress): Promise<string> {
+  const total = Number(response.headers.get('content-length')) || 0;
+  const reader = response.body!.getReader();
+  const decoder = new TextDecoder();
+  const parts: string[] = [];
+  let loaded = 0;
+  onProgress(0, total);
+  for (;;) {
+    const { done, value } = await reader.read();
+    if (done) break;
+    loaded += value.byteLength;
+    parts.push(decoder.decode(value, { stream: true }));
+    // A compressed response's Content-Length counts compressed bytes: never report past 100%.
+    onProgress(loaded, total > 0 ? Math.max(total, loaded) : 0);
+  }
+  parts.push(decoder.decode());
+  onProgress(loaded, loaded);
+  return parts.join('');
 }
 
 function loadError(type: SinewErrorType, code: string, file: string, message: string, line = 0, column = 0): SinewLoadError {
@@ -127,13 +155,17 @@ export function parseSkeleton(asf: NamedText): { asf: AsfData; skeleton: Skeleto
 }
 
 /** Fetch/read both sources, parse them, build the skeleton. Throws SinewLoadError or ParseError. */
-export async function loadClip(input: ClipInput, signal?: AbortSignal): Promise<LoadedClip> {
+export async function loadClip(
+  input: ClipInput,
+  signal?: AbortSignal,
+  onProgress?: (part: 'asf' | 'amc', loaded: number, total: number) => void,
+): Promise<LoadedClip> {
   if (!input || typeof input !== 'object' || input.asf == null || input.amc == null) {
     throw loadError('input', 'bad-input', '', 'load() needs both a skeleton (asf) and a motion (amc)');
   }
   const [asfSource, amcSource] = await Promise.all([
-    readSource(input.asf, 'skeleton.asf', signal),
-    readSource(input.amc, 'motion.amc', signal),
+    readSource(input.asf, 'skeleton.asf', signal, onProgress && ((l, t) => onProgress('asf', l, t))),
+    readSource(input.amc, 'motion.amc', signal, onProgress && ((l, t) => onProgress('amc', l, t))),
   ]);
   const { asf, skeleton } = parseSkeleton(asfSource);
   const frameRate = input.frameRate ?? DEFAULT_FRAME_RATE;

@@ -97,11 +97,23 @@ export abstract class SinewPlayerBase extends HTMLElement {
   // eslint-disable-next-line @typescript-eslint/no-unused-vars
   attributeChangedCallback(_name: string, _old: string | null, _value: string | null): void {}
 
+  /**
+   * True while the player must not start heavy work on its own (fetching its clip, creating its
+   * WebGL context): a lazy player far from the viewport. Explicit calls (load(), capturePixels(),
+   * record()) still work. A feature that turns it off calls requestRender() / queueAttributeLoad().
+   */
+  protected get deferHeavyWork(): boolean {
+    return false;
+  }
+
+  /** (Re)load the clip the asf/amc attributes name, if any (the loading feature implements it). */
+  protected queueAttributeLoad(): void {}
+
   /** Ask for a frame. Cheap to call many times per event; one frame is drawn. */
   requestRender(): void {
     this.dirty = true;
     if (!this.isConnected) return;
-    if (!this.visible) {
+    if (!this.visible || this.deferHeavyWork) {
       this.deferred = true;
       return;
     }
@@ -307,7 +319,8 @@ export abstract class SinewPlayerBase extends HTMLElement {
     event.preventDefault();
   };
 
-  private destroyStage(): void {
+  /** Release the WebGL context and the scene objects (figures stay loaded; ensureStage rebuilds). */
+  protected destroyStage(): void {
     if (!this.stage) return;
     for (const f of this.playerFigures) this.detachView(f);
     this.canvas.removeEventListener('webglcontextlost', this.onContextLost);

@@ -6,6 +6,15 @@
 
 import { figureColor } from '../../render';
 import { DEFAULT_FRAME_RATE, loadClip, toErrorDetail, type ClipInput, type SinewErrorDetail } from '../clip';
+
+/** `progress` event detail while a load reads its files (record() sends phase 'record'). */
+export interface LoadProgressDetail {
+  phase: 'load';
+  /** Bytes read so far, all files of this load together. */
+  done: number;
+  /** Bytes expected; 0 while some server has not said how many. */
+  total: number;
+}
 import { PlayerFigure, type FigureInfo } from '../figures';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
 
@@ -24,7 +33,8 @@ export interface LoadEventDetail {
 }
 
 export interface LoadingApi {
-  readonly loading: boolean;
+  /** True while a load() is fetching or parsing (`loading` is the lazy/eager attribute's property). */
+  readonly busy: boolean;
   load(input: ClipInput | ClipInput[], options?: LoadOptions): Promise<FigureInfo[]>;
   readonly figures: FigureInfo[];
   removeFigure(index: number): void;
@@ -42,7 +52,7 @@ export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
     private statusTimer = 0;
 
     /** True while a load() is fetching or parsing. */
-    get loading(): boolean {
+    get busy(): boolean {
       return this.pendingLoads > 0;
     }
 
@@ -68,11 +78,16 @@ export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       this.setPending(+1);
       try {
         if (inputs.length === 0) throw new Error('load() was given no clips');
-        clips = await Promise.all(inputs.map((i) => loadClip({ frameRate, ...i })));
+        const progress = this.progressReporter(inputs.length * 2);
+        clips = await Promise.all(inputs.map((input, i) => loadClip({ frameRate, ...input }, undefined, (part, l, t) => progress(i * 2 + (part === 'amc' ? 1 : 0), l, t))));
       } catch (error) {
         this.setPending(-1);
         const detail = toErrorDetail(error);
-        this.dispatchEvent(new CustomEvent<SinewErrorDetail>('error', { detail, bubbles: true, composed: true }));
+        // Cancelable: a page that shows errors itself calls preventDefault(); otherwise the element
+        // shows the message over its view (showLoadError).
+        const event = new CustomEvent<SinewErrorDetail>('error', { detail, bubbles: true, composed: true, cancelable: true });
+        this.dispatchEvent(event);
+        if (!event.defaultPrevented) this.showLoadError(detail);
         throw error;
       }
       this.setPending(-1);
@@ -114,6 +129,31 @@ export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       this.clipsLoaded(true);
     }
 
+    /** Shows a failed load to the user; the base shows nothing (a feature overrides it). */
+    // eslint-disable-next-line @typescript-eslint/no-unused-vars
+    protected showLoadError(_detail: SinewErrorDetail): void {}
+
+    /** `progress` events ({phase: 'load', done, total} bytes) for `sources` files read in parallel. */
+    private progressReporter(sources: number): (source: number, loaded: number, total: number) => void {
+      const loaded = new Float64Array(sources);
+      const totals = new Float64Array(sources);
+      return (source, l, t) => {
+        loaded[source] = l;
+        totals[source] = t;
+        let done = 0;
+        let total = 0;
+        let allKnown = true;
+        for (let i = 0; i < sources; i++) {
+          done += loaded[i];
+          total += totals[i];
+          // Inline text reports nothing (counts as 0 of 0); a download without a size makes it unknown.
+          if (totals[i] === 0 && loaded[i] > 0) allKnown = false;
+        }
+        const detail: LoadProgressDetail = { phase: 'load', done, total: allKnown ? total : 0 };
+        this.dispatchEvent(new CustomEvent<LoadProgressDetail>('progress', { detail, bubbles: true, composed: true }));
+      };
+    }
+
     override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
       super.attributeChangedCallback(name, old, value);
       if ((name === 'asf' || name === 'amc') && old !== value) this.queueAttributeLoad();
@@ -126,15 +166,18 @@ export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       }
     }
 
-    /** Both attributes usually change together: load once, after the current task. */
-    private queueAttributeLoad(): void {
+    /**
+     * Both attributes usually change together: load once, after the current task. Held back while
+     * deferHeavyWork says so (a lazy player far from the viewport); call again when that changes.
+     */
+    protected override queueAttributeLoad(): void {
       if (this.attributeLoadQueued) return;
       this.attributeLoadQueued = true;
       queueMicrotask(() => {
         this.attributeLoadQueued = false;
         const asf = this.getAttribute('asf');
         const amc = this.getAttribute('amc');
-        if (!asf || !amc || !this.isConnected) return;
+        if (!asf || !amc || !this.isConnected || this.deferHeavyWork) return;
         // The error event already reports failures; attribute loads have no caller to reject to.
         this.load({ asf, amc }).catch(() => {});
       });
