@@ -132,35 +132,40 @@ export function framesPerChunk(frameBytes: number, fps: number, seconds = 1, bud
 }
 
 /**
- * Sizes of the chunks of a recording of `frameCount` frames with full chunks of `perChunk`: small
- * first (the encoder starts after a few frames instead of a whole chunk) and small last (after the
- * last frame is rendered, only a few frames are left to encode), full in between. E.g. 150 frames,
- * 30 per chunk: 8, 16, 30, 30, 30, 12, 16, 8. The idle head and tail of the pipeline shrink from a
- * chunk each to a quarter of one.
+ * Every chunk but the last holds a whole number of milliseconds, so the segments join without drift:
+ * the concat demuxer starts each segment where the previous one's stored duration ends, and MP4 and
+ * WebM store that duration in milliseconds. A chunk is thus a multiple of fps / gcd(fps, 1000) frames
+ * (3 at 24, 30 and 60 fps; 1 at 25). MPEG-PS (90 kHz) is exact for whole frames at these rates, and
+ * GIF delays are rewritten from the global frame index when the segments are spliced (gif-join.ts).
  */
-export function chunkSizes(frameCount: number, perChunk: number): number[] {
-  const q = Math.min(perChunk, Math.max(4, Math.ceil(perChunk / 4)));
-  const sizes: number[] = [];
-  for (let start = 0, i = 0; start < frameCount; i++) {
-    const left = frameCount - start;
-    const rampUp = Math.min(perChunk, q * 2 ** i);
-    // Keep 3q frames for a tail of [2q, q]; below that, finish with chunks of at most 2q and q.
-    const size = left <= q ? left : left <= 3 * q ? Math.min(perChunk, 2 * q, left - q) : Math.min(rampUp, left - 3 * q);
-    sizes.push(size);
-    start += size;
-  }
-  return sizes;
+export function chunkUnit(format: FfmpegVideoFormat, fps: number): number {
+  if (format === 'gif' || format === 'mpg') return 1;
+  const gcd = (a: number, b: number): number => (b === 0 ? a : gcd(b, a % b));
+  return fps / gcd(fps, 1000);
 }
 
 /**
- * GIF chunks hold a whole number of centiseconds (GIF delays are centiseconds, and ffmpeg rounds
- * each segment's timeline from its own start): a multiple of fps / gcd(fps, 100) frames, e.g. 6 at
- * 24 fps, 3 at 30 fps. Then the joined segments keep exact time.
+ * Sizes of the chunks of a recording of `frameCount` frames with full chunks of `perChunk`: small
+ * first (the encoder starts after a few frames instead of a whole chunk) and small last (after the
+ * last frame is rendered, only a few frames are left to encode), full in between, each a multiple
+ * of `unit` except the last. E.g. 150 frames, 30 per chunk, unit 3: 6, 12, 24, 30, 30, 30, 12, 6.
+ * The idle head and tail of the pipeline shrink from a chunk each to about a quarter of one.
  */
-export function gifChunkFrames(perChunk: number, fps: number): number {
-  const gcd = (a: number, b: number): number => (b === 0 ? a : gcd(b, a % b));
-  const unit = fps / gcd(fps, 100);
-  return Math.max(unit, Math.floor(perChunk / unit) * unit);
+export function chunkSizes(frameCount: number, perChunk: number, unit = 1): number[] {
+  const full = Math.max(unit, Math.floor(perChunk / unit) * unit);
+  const round = (n: number) => Math.max(unit, Math.floor(n / unit) * unit);
+  const q = Math.min(full, round(Math.max(4, Math.ceil(full / 4))));
+  const sizes: number[] = [];
+  for (let start = 0, i = 0; start < frameCount; i++) {
+    const left = frameCount - start;
+    const rampUp = Math.min(full, q * 2 ** i);
+    // Keep 3q frames for a tail of [2q, q]; below that, finish with chunks of at most 2q and q.
+    let size = left <= q ? left : left <= 3 * q ? Math.min(full, 2 * q, left - q) : Math.min(rampUp, left - 3 * q);
+    if (size < left) size = round(size);
+    sizes.push(Math.min(size, left));
+    start += sizes[i];
+  }
+  return sizes;
 }
 
 /** Sample frames for the GIF palette: up to `max`, evenly spread, first and last included. */

@@ -20,8 +20,8 @@ import {
   concatArgs,
   concatList,
   chunkSizes,
+  chunkUnit,
   framesPerChunk,
-  gifChunkFrames,
   rawFrameBytes,
   rawPixelFormat,
   rawYuvMatrix,
@@ -231,8 +231,7 @@ export class FfmpegRecorder implements Recorder {
     // The source draws RGBA here; video chunks get it converted to I420 (GIF chunks take it as is).
     const rgba = new Uint8Array(rgbaBytes);
     const rgba32 = new Uint32Array(rgba.buffer);
-    const byBudget = framesPerChunk(rawBytes, spec.fps, this.chunkSeconds, this.chunkBytes);
-    const perChunk = spec.format === 'gif' ? gifChunkFrames(byBudget, spec.fps) : byBudget;
+    const perChunk = framesPerChunk(rawBytes, spec.fps, this.chunkSeconds, this.chunkBytes);
     const meter = new ProgressMeter(frameCount, onProgress);
     const yielder = new Yielder();
     const ext = SEGMENT_EXTENSION[spec.format];
@@ -314,8 +313,7 @@ export class FfmpegRecorder implements Recorder {
       timings.segments++;
     };
 
-    // Video: small chunks at both ends (pipeline head/tail); GIF: whole-centisecond chunks throughout.
-    const sizes = spec.format === 'gif' ? Array.from({ length: Math.ceil(frameCount / perChunk) }, (_, i) => Math.min(perChunk, frameCount - i * perChunk)) : chunkSizes(frameCount, perChunk);
+    const sizes = chunkSizes(frameCount, perChunk, chunkUnit(spec.format, spec.fps));
     for (let first = 0, index = 0; index < sizes.length; first += sizes[index], index++) {
       const frames = sizes[index];
       // A fresh buffer per chunk: the previous one now belongs to the ffmpeg worker.
@@ -345,7 +343,7 @@ export class FfmpegRecorder implements Recorder {
 
     if (spec.format === 'gif') {
       setStage('joining the GIF segments');
-      const joined = joinGifs(gifSegments);
+      const joined = joinGifs(gifSegments, spec.fps);
       checkMediaInfo(joined, width, height, frameCount);
       meter.report(frameCount);
       finish();
@@ -368,7 +366,7 @@ export class FfmpegRecorder implements Recorder {
     }
     setStage('reading the result');
     const bytes = await session.read(output, signal);
-    verifyRecording(spec.format, bytes, width, height, frameCount);
+    verifyRecording(spec.format, bytes, width, height, frameCount, spec.fps);
     meter.report(frameCount);
     finish();
     return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: RECORD_MIME[spec.format] });

@@ -6,6 +6,10 @@
 // segment's global table gets that table as a local one when it differs from the first segment's,
 // so colours stay right whatever ffmpeg chose. Frames of each segment are complete on their own
 // (ffmpeg's GIF encoder only diff-codes against frames of the same run), so splicing is exact.
+// Frame delays are rewritten from the global frame index: frame k lasts
+// round((k + 1) * 100 / fps) - round(k * 100 / fps) centiseconds (3, 3, 4, ... at 30 fps), so the
+// whole GIF keeps clip time; ffmpeg's per-segment rounding (and its guess for each segment's last
+// frame) would otherwise drift by up to a centisecond per segment.
 import { RecordError } from './types.ts';
 
 interface ParsedGif {
@@ -83,7 +87,20 @@ export interface JoinedGif {
   frameCount: number;
 }
 
-export function joinGifs(segments: readonly Uint8Array[]): JoinedGif {
+/** Delay of frame k in centiseconds, so that frame k starts at round(k * 100 / fps). */
+export function gifDelay(k: number, fps: number): number {
+  return Math.round(((k + 1) * 100) / fps) - Math.round((k * 100) / fps);
+}
+
+/** Graphic control extension: no transparency, disposal "leave in place", the given delay. */
+function controlBlock(delay: number, template?: Uint8Array): Uint8Array {
+  const b = template ? template.slice() : new Uint8Array([0x21, 0xf9, 4, 0, 0, 0, 0, 0]);
+  b[4] = delay & 255;
+  b[5] = delay >> 8;
+  return b;
+}
+
+export function joinGifs(segments: readonly Uint8Array[], fps: number): JoinedGif {
   if (segments.length === 0) throw new RecordError('encoder-failed', 'No GIF segments to join');
   const parsed = segments.map((s, i) => parse(s, i));
   const first = parsed[0];
@@ -95,10 +112,18 @@ export function joinGifs(segments: readonly Uint8Array[]): JoinedGif {
       bad(i, `is ${gif.width}x${gif.height}, the first segment ${first.width}x${first.height}`);
     }
     const needsLocal = i > 0 && !sameBytes(gif.globalTable, first.globalTable);
+    let control: Uint8Array | null = null;
     for (const block of gif.blocks) {
       // The loop extension and comments only once, from the first segment.
       if (i > 0 && (block.kind === 'app' || block.kind === 'comment')) continue;
+      // A control block belongs to the next image: written just before it, with the global delay.
+      if (block.kind === 'control' && block.bytes.length === 8) {
+        control = block.bytes;
+        continue;
+      }
       if (block.kind === 'image') {
+        parts.push(controlBlock(gifDelay(frameCount, fps), control ?? undefined));
+        control = null;
         frameCount++;
         if (needsLocal && !block.hasLocalTable) {
           if (!gif.globalTable) bad(i, 'a frame has no colour table at all');

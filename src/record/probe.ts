@@ -303,9 +303,11 @@ export function probeRecording(format: RecordFormat, bytes: Uint8Array): MediaIn
 
 /**
  * Throws RecordError('encoder-failed') unless `bytes` is a complete file of `format` with exactly the
- * expected size and frame count.
+ * expected size and frame count, and (given `fps`) frames evenly spaced at 1 / fps: for MP4 one
+ * sample duration for all frames at exactly that rate, for MPEG-1 that rate in the sequence header,
+ * for WebM the total duration to the millisecond it can store.
  */
-export function verifyRecording(format: RecordFormat, bytes: Uint8Array, width: number, height: number, frameCount: number): MediaInfo {
+export function verifyRecording(format: RecordFormat, bytes: Uint8Array, width: number, height: number, frameCount: number, fps?: number): MediaInfo {
   let info: MediaInfo;
   try {
     info = probeRecording(format, bytes);
@@ -315,7 +317,24 @@ export function verifyRecording(format: RecordFormat, bytes: Uint8Array, width: 
     throw new RecordError('encoder-failed', `Invalid ${format} file: ${(e as Error).message}`, { cause: e });
   }
   checkMediaInfo(info, width, height, format === 'png' ? 1 : frameCount);
+  if (fps !== undefined) checkTiming(info, frameCount, fps);
   return info;
+}
+
+function checkTiming(info: MediaInfo, frameCount: number, fps: number): void {
+  const expected = frameCount / fps;
+  const fail = (what: string) => {
+    throw new RecordError('encoder-failed', `The encoder wrote uneven frame times: ${what} (expected ${frameCount} frames at ${fps} fps)`);
+  };
+  if (info.container === 'mp4') {
+    if (info.fps === undefined) fail('the frame durations differ');
+    if (Math.abs(info.fps! - fps) > 1e-6 * fps) fail(`${info.fps} fps`);
+    if (Math.abs(info.durationSeconds - expected) > 1e-6 * Math.max(1, expected)) fail(`${info.durationSeconds} s`);
+  } else if (info.container === 'mpg') {
+    if (info.fps !== fps) fail(`${info.fps} fps in the sequence header`);
+  } else if (info.container === 'webm') {
+    if (Math.abs(info.durationSeconds - expected) > 0.0015) fail(`${info.durationSeconds} s`);
+  }
 }
 
 /** Throws RecordError('encoder-failed') unless size and frame count are as expected. */

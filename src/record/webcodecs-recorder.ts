@@ -153,7 +153,7 @@ export class WebCodecsRecorder implements Recorder {
       const buffer = output.target.buffer;
       if (!buffer) throw new RecordError('encoder-failed', 'The muxer produced no file');
       const bytes = new Uint8Array(buffer);
-      verifyRecording(format, bytes, width, height, frameCount);
+      verifyRecording(format, bytes, width, height, frameCount, fps);
       meter.report(frameCount);
       timings.totalMs = performance.now() - t0;
       this.lastTimings = timings;

@@ -129,8 +129,9 @@ describe('recording (synthetic scene)', () => {
     expect(String.fromCharCode(...r.head!.slice(0, 6))).toBe('GIF89a');
     const info = await probe(r.id, 'gif');
     expect(info).toMatchObject({ container: 'gif', width: 320, height: 180, frameCount: 36 });
-    // Delays are whole centiseconds: 24 fps alternates 4 and 5 cs; the total stays within a frame.
-    expect(Math.abs(info.durationSeconds - 1.5)).toBeLessThan(1 / 24);
+    // Delays are whole centiseconds (24 fps: 4, 4, 4, 4, 4, 5, ...), set so frame k starts at
+    // round(k * 100 / 24) cs: the total is exact although the GIF was spliced from segments.
+    expect(info.durationSeconds).toBe(1.5);
     expectFrameExact(await decode(r.id, 'gif'), 36, 24, 3);
   });
 

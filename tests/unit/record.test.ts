@@ -9,14 +9,14 @@ import {
   framesPerChunk,
   paletteSampleFrames,
   chunkSizes,
-  gifChunkFrames,
+  chunkUnit,
   rawFrameBytes,
   rawYuvMatrix,
   segmentArgs,
   vp8Bitrate,
 } from '../../src/record/ffmpeg-args.ts';
 import { i420Size, rgbaToI420 } from '../../src/record/yuv.ts';
-import { joinGifs } from '../../src/record/gif-join.ts';
+import { gifDelay, joinGifs } from '../../src/record/gif-join.ts';
 import { probeGif, probeMp4, probeMpegPs, probePng, probeWebm, verifyRecording } from '../../src/record/probe.ts';
 import { RecordError, type RecordOptions } from '../../src/record/types.ts';
 
@@ -136,22 +136,33 @@ describe('ffmpeg command lines', () => {
   });
   it('plans small chunks at both ends of the pipeline, full ones between', () => {
     expect(chunkSizes(150, 30)).toEqual([8, 16, 30, 30, 30, 12, 16, 8]);
+    expect(chunkSizes(150, 30, 3)).toEqual([6, 12, 24, 30, 30, 30, 12, 6]);
     expect(chunkSizes(5, 30)).toEqual([5]);
     expect(chunkSizes(1, 1)).toEqual([1]);
     fc.assert(
-      fc.property(fc.integer({ min: 1, max: 4000 }), fc.integer({ min: 1, max: 300 }), (n, per) => {
-        const sizes = chunkSizes(n, per);
+      fc.property(fc.integer({ min: 1, max: 4000 }), fc.integer({ min: 1, max: 300 }), fc.constantFrom(1, 3, 6), (n, per, unit) => {
+        const sizes = chunkSizes(n, per, unit);
         expect(sizes.reduce((a, b) => a + b, 0)).toBe(n);
-        const q = Math.min(per, Math.max(4, Math.ceil(per / 4)));
+        const full = Math.max(unit, Math.floor(per / unit) * unit);
         for (const s of sizes) {
           expect(s).toBeGreaterThan(0);
-          expect(s).toBeLessThanOrEqual(per);
+          expect(s).toBeLessThanOrEqual(full);
         }
-        // Short recordings (under 3 small chunks) may start with up to 2q.
-        expect(sizes[0]).toBeLessThanOrEqual(n > 3 * q ? q : 2 * q);
-        expect(sizes.at(-1)!).toBeLessThanOrEqual(q);
+        // Whole container ticks: every chunk but the last is a multiple of the unit.
+        for (const s of sizes.slice(0, -1)) expect(s % unit).toBe(0);
+        // The pipeline's idle head and tail stay short when the recording is long.
+        if (n > 6 * full) {
+          const small = Math.min(full, Math.max(4, Math.ceil(full / 4)) + unit);
+          expect(sizes[0]).toBeLessThanOrEqual(small);
+          expect(sizes.at(-1)!).toBeLessThanOrEqual(small);
+        }
       }),
     );
+  });
+  it('MP4/WebM chunks hold whole milliseconds', () => {
+    expect([24, 25, 30, 60].map((f) => chunkUnit('mp4', f))).toEqual([3, 1, 3, 3]);
+    expect(chunkUnit('gif', 24)).toBe(1);
+    for (const f of [24, 25, 30, 60]) expect(((chunkUnit('webm', f) * 1000) / f) % 1).toBe(0);
   });
   it('spreads palette samples over the whole recording', () => {
     expect(paletteSampleFrames(1)).toEqual([0]);
@@ -246,6 +257,12 @@ describe('probeMp4', () => {
     expect(catchError(() => verifyRecording('mp4', mp4(640, 360, 59, 15360, 512), 640, 360, 60)).message).toBe('The encoder wrote 59 of 60 frames');
     expect(verifyRecording('mp4', mp4(640, 360, 60, 15360, 512), 640, 360, 60).frameCount).toBe(60);
   });
+  it('verifyRecording refuses frames at the wrong rate', () => {
+    expect(verifyRecording('mp4', mp4(640, 360, 60, 15360, 512), 640, 360, 60, 30).fps).toBe(30);
+    expect(catchError(() => verifyRecording('mp4', mp4(640, 360, 60, 15360, 512), 640, 360, 60, 25)).message).toBe(
+      'The encoder wrote uneven frame times: 30 fps (expected 60 frames at 25 fps)',
+    );
+  });
 });
 
 describe('probeMpegPs', () => {
@@ -329,7 +346,7 @@ describe('joinGifs', () => {
   it('splices the frames of every segment behind one header, one loop extension and one trailer', () => {
     const a = new Uint8Array(gif(black, [0x4c, 0x4d]));
     const b = new Uint8Array(gif(black, [0x4e]));
-    const r = joinGifs([a, b]);
+    const r = joinGifs([a, b], 25);
     expect(r).toMatchObject({ width: 2, height: 2, frameCount: 3 });
     const file = joined(r.parts);
     expect(probeGif(file)).toMatchObject({ frameCount: 3, durationSeconds: 0.12 });
@@ -339,7 +356,7 @@ describe('joinGifs', () => {
   });
   it('gives a frame its own segment\'s colours as a local table when the global tables differ', () => {
     const red = [255, 0, 0, 0, 0, 255];
-    const r = joinGifs([new Uint8Array(gif(black, [0x4c])), new Uint8Array(gif(red, [0x4d]))]);
+    const r = joinGifs([new Uint8Array(gif(black, [0x4c])), new Uint8Array(gif(red, [0x4d]))], 25);
     const file = joined(r.parts);
     expect(probeGif(file).frameCount).toBe(2);
     // Second image descriptor: local table flag + size bits 0 (2 colours), then the red table.
@@ -350,17 +367,18 @@ describe('joinGifs', () => {
     expect(Array.from(file.subarray(images[1] + 10, images[1] + 16))).toEqual(red);
   });
   it('refuses segments of different sizes or broken bytes', () => {
-    expect(() => joinGifs([new Uint8Array(gif(black, [1])), new Uint8Array(gif(black, [1], 4))])).toThrow(/segment 1: is 4x2/);
-    expect(() => joinGifs([new Uint8Array(gif(black, [1]).slice(0, -3))])).toThrow(/segment 0/);
+    expect(() => joinGifs([new Uint8Array(gif(black, [1])), new Uint8Array(gif(black, [1], 4))], 25)).toThrow(/segment 1: is 4x2/);
+    expect(() => joinGifs([new Uint8Array(gif(black, [1]).slice(0, -3))], 25)).toThrow(/segment 0/);
   });
-  it('GIF chunks hold whole centiseconds', () => {
-    expect(gifChunkFrames(24, 24)).toBe(24);
-    expect(gifChunkFrames(27, 24)).toBe(24);
-    expect(gifChunkFrames(12, 24)).toBe(12);
-    expect(gifChunkFrames(11, 24)).toBe(6);
-    expect(gifChunkFrames(2, 24)).toBe(6);
-    expect(gifChunkFrames(13, 30)).toBe(12);
-    expect(gifChunkFrames(13, 25)).toBe(13);
+  it('rewrites every delay from the global frame index (exact clip time over all segments)', () => {
+    // Segments as ffmpeg writes them at 30 fps: each restarts its own rounding (delays 4 here).
+    const segs = [0, 1, 2].map(() => new Uint8Array(gif(black, [1, 2, 3, 4, 5])));
+    const file = joined(joinGifs(segs, 30).parts);
+    const info = probeGif(file);
+    expect(info.frameCount).toBe(15);
+    expect(info.durationSeconds).toBe(0.5); // 15 frames at 30 fps, to the centisecond
+    expect(Array.from({ length: 6 }, (_, k) => gifDelay(k, 30))).toEqual([3, 4, 3, 3, 4, 3]);
+    expect(Array.from({ length: 24 }, (_, k) => gifDelay(k, 24)).reduce((a, b) => a + b)).toBe(100);
   });
 });
 
