@@ -1,22 +1,24 @@
-// The 'muscles' layer kind for the player's view modes (see layers.ts): per figure, fit the anatomy
-// to its skeleton, bind the muscle catalogue to the fit's landmarks and show a MuscleLayer whose
-// meshes the muscle worker rebuilds every frame.
+// The 'muscles' layer kind for the player's view modes (see layers.ts): per figure, take the anatomy
+// fit of its skeleton (the same fit object the bone layer uses: anatomyFitFor caches it per
+// skeleton), bind the muscle catalogue to the fit's landmarks and show a MuscleLayer whose meshes the
+// muscle worker rebuilds every frame.
 //
-//   registerMuscleViews();   // 'muscles' (skeleton + muscles) and 'muscles-only' view modes
-//
-// The anatomy asset is fetched once per page (same file the bone layer uses) unless a `fit` source is
-// given, e.g. one that shares the bone layer's fit of the figure.
-import { decodeAnatomyAsset, type AnatomyAsset } from '../anatomy/asset';
-import { fitAnatomy, type AnatomyFit } from '../anatomy/fit';
+//   registerMuscleViews();   // 'muscles' (anatomical bones + muscles) and 'muscles-only' view modes
+//   onMuscleLayer((layer, ctx) => ...)   // every muscle layer as it is built (the player's muscle
+//                                        // feature wires colour mode, filter and the clip track here)
+import type { AnatomyFit } from '../anatomy/fit';
 import catalogue from '../muscles/catalogue.json';
 import { bindMuscles } from '../muscles/anatomy-binding';
 import type { MuscleClientOptions } from '../workers/muscle-client';
+import { ANATOMY_LAYER_ID, DEFAULT_ANATOMY_URL, anatomyFitFor, loadAnatomyAsset } from './anatomy-layer';
 import { registerLayer, registerViewMode, type FigureLayerContext, type LayerKind } from './layers';
 import { MuscleLayer, type MuscleLayerOptions } from './muscle-layer';
 import type { MuscleColorMode } from './muscle-colors';
 
+export const MUSCLE_LAYER_ID = 'muscles';
+
 export interface MuscleLayerKindOptions {
-  /** The figure's anatomy fit; default: fit the bundled asset (fetched once) to ctx.skeleton. */
+  /** The figure's anatomy fit; default: the bone layer's fit of ctx.skeleton (asset fetched once). */
   fit?: (ctx: FigureLayerContext) => Promise<AnatomyFit>;
   /** URL of the anatomy asset for the default fit (relative to the page). */
   assetUrl?: string;
@@ -26,34 +28,34 @@ export interface MuscleLayerKindOptions {
   onCreate?: (layer: MuscleLayer, ctx: FigureLayerContext) => void;
 }
 
-let assetPromise: Promise<AnatomyAsset> | null = null;
+type MuscleLayerListener = (layer: MuscleLayer, ctx: FigureLayerContext) => void;
+const listeners = new Set<MuscleLayerListener>();
+/** Built layers by figure root (a disposed figure's entry goes with its root). */
+const byRoot = new WeakMap<object, MuscleLayer>();
 
-function loadAsset(url: string): Promise<AnatomyAsset> {
-  if (!assetPromise) {
-    assetPromise = fetch(url)
-      .then((r) => {
-        if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
-        return r.arrayBuffer();
-      })
-      .then((b) => decodeAnatomyAsset(b, url));
-    assetPromise.catch(() => {
-      assetPromise = null; // let a later figure try again
-    });
-  }
-  return assetPromise;
+/** Called for every muscle layer built from now on (any player, any figure); returns an unsubscribe. */
+export function onMuscleLayer(listener: MuscleLayerListener): () => void {
+  listeners.add(listener);
+  return () => listeners.delete(listener);
+}
+
+/** The muscle layer built for a figure (by its FigureView root), if any and not disposed. */
+export function muscleLayerOf(root: object): MuscleLayer | null {
+  const layer = byRoot.get(root);
+  return layer && !layer.isDisposed ? layer : null;
 }
 
 export function muscleLayerKind(options: MuscleLayerKindOptions = {}): LayerKind {
-  const assetUrl = options.assetUrl ?? 'anatomy/sinew-bones.bin';
+  const assetUrl = options.assetUrl ?? DEFAULT_ANATOMY_URL;
   const getFit =
     options.fit ??
     (async (ctx: FigureLayerContext): Promise<AnatomyFit> => {
-      const fit = fitAnatomy(ctx.skeleton, await loadAsset(assetUrl), 'meters');
+      const fit = anatomyFitFor(ctx.skeleton, await loadAnatomyAsset(assetUrl));
       if (!fit.supported) throw new Error(fit.reason);
       return fit;
     });
   return {
-    id: 'muscles',
+    id: MUSCLE_LAYER_ID,
     async create(ctx) {
       const fit = await getFit(ctx);
       const binding = bindMuscles(catalogue, fit, ctx.rest);
@@ -67,7 +69,9 @@ export function muscleLayerKind(options: MuscleLayerKindOptions = {}): LayerKind
         onframe?.(frame, id, tag);
         ctx.invalidate();
       };
+      byRoot.set(ctx.root, layer);
       options.onCreate?.(layer, ctx);
+      for (const listener of listeners) listener(layer, ctx);
       return layer;
     },
   };
@@ -76,6 +80,6 @@ export function muscleLayerKind(options: MuscleLayerKindOptions = {}): LayerKind
 /** Registers the 'muscles' layer kind and its two view modes. */
 export function registerMuscleViews(options: MuscleLayerKindOptions = {}): void {
   registerLayer(muscleLayerKind(options));
-  registerViewMode({ id: 'muscles', label: 'Skeleton + muscles', layers: ['skeleton', 'muscles'], order: 40 });
-  registerViewMode({ id: 'muscles-only', label: 'Muscles', layers: ['muscles'], order: 41 });
+  registerViewMode({ id: 'muscles', label: 'Skeleton + muscles', layers: [ANATOMY_LAYER_ID, MUSCLE_LAYER_ID], order: 40 });
+  registerViewMode({ id: 'muscles-only', label: 'Muscles', layers: [MUSCLE_LAYER_ID], order: 41 });
 }

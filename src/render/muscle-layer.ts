@@ -1,12 +1,17 @@
 // The muscles of one figure as three.js objects over the packed muscle buffers (src/muscles/layout.ts):
 // ONE BufferGeometry holding every belly, cone and tendon of the catalogue (both sides), drawn as two
 // groups (bellies with a muscle material, tendons with a paler one), so the whole catalogue costs two
-// draw calls. Per-muscle colours live in a one-row float texture (one texel per element) that the
-// muscle material reads through a constant per-vertex element id: a colour change uploads a few
-// hundred bytes, not a colour per vertex. The index buffer is constant; per frame the positions and
-// normals come from the muscle worker (or its main-thread fallback) and are attached to the existing
-// attributes without copying (the returned Float32Array becomes the attribute's array; three.js
-// uploads it on the next render). While the worker is busy the last finished frame stays on screen.
+// draw calls. Per-muscle colours live in a one-row float texture (one texel per element: RGB colour,
+// A highlight) that the muscle material reads through a constant per-vertex element id: a colour
+// change uploads a few hundred bytes, not a colour per vertex. The index buffer and the per-vertex
+// constants are uploaded once; per frame the positions and normals come from the muscle worker (or
+// its main-thread fallback) and are attached to the existing attributes without copying (the
+// returned arrays become the attributes' arrays; three.js uploads them on the next render). While
+// the worker is busy the last finished frame stays on screen.
+//
+// The look: wet, fibrous muscle (physical material with a sheen; faint fibre striations running along
+// each belly, from a constant per-vertex angle around its axis) that turns pale and tendinous where
+// a belly meets its tendon; the tendons themselves are pale cords.
 //
 // Colour by state: off (anatomical red), length relative to rest (strain), shortening velocity
 // (concentric / eccentric); see muscle-colors.ts. Visibility filters (side, region, single muscles)
@@ -16,12 +21,13 @@
 import {
   BufferAttribute,
   BufferGeometry,
+  Color,
   DataTexture,
   FloatType,
   Group,
   LinearSRGBColorSpace,
   Mesh,
-  MeshStandardMaterial,
+  MeshPhysicalMaterial,
   NearestFilter,
   RGBAFormat,
   type Intersection,
@@ -29,7 +35,9 @@ import {
 } from 'three';
 import type { Pose } from '../kinematics/types';
 import { createMuscleSystem, landmarksOf, type MuscleSystemOptions } from '../muscles/system';
+import { CONE_SIDES, ELLIPSOID_SEGMENTS } from '../muscles/tessellation';
 import { EF, ELEMENT_FLOAT_STRIDE, METRIC_STRIDE, MX, RANGE_STRIDE, RG, type MuscleFrame, type MuscleLandmark, type MuscleSystem } from '../muscles/types';
+import { createMuscleEvaluator, createMuscleFrame, type MuscleEvaluator } from '../muscles/evaluate';
 import { MuscleClient, type MuscleClientOptions } from '../workers/muscle-client';
 import type { FigureLayer } from './layers';
 import {
@@ -42,6 +50,8 @@ import {
   scaleStops,
   type MuscleColorMode,
 } from './muscle-colors';
+import { muscleLabel } from './muscle-names';
+import type { MuscleTrack } from './muscle-series';
 
 /** Places the system's landmarks for a pose: 3 floats per landmark (system order), metres. */
 export type LandmarkPlacer = (pose: Pose, out: Float32Array) => void;
@@ -62,17 +72,29 @@ export interface MuscleLayerOptions {
   sides?: MuscleSystemOptions['sides'];
 }
 
+/** pick()'s answer (also the shape the player's picking feature takes: kind, name, label, point). */
 export interface MusclePick {
+  kind: 'muscle';
   /** Element index in the system. */
   element: number;
-  /** Output name with side, e.g. biceps_brachii_long_r. */
+  /** Output name with side, e.g. biceps_brachii_long_r (what highlight() takes). */
   name: string;
+  /** Tooltip text: the human name and the current length, e.g. "Biceps brachii, long head (right) · 31.4 cm". */
+  label: string;
+  /** The human name alone: "Biceps brachii, long head (right)". */
+  title: string;
   muscle: string;
-  /** Current path length (metres) and strain relative to rest. */
+  side: 'r' | 'l';
+  region: 'upper' | 'lower';
+  /** Current path length (metres) and strain relative to rest (L / L_rest - 1). */
   length: number;
   strain: number;
+  /** Rest path length, metres. */
+  restLength: number;
+  /** True when the ray hit one of the element's tendon cords rather than its belly. */
   tendon: boolean;
   point: Intersection['point'];
+  distance: number;
 }
 
 export interface MuscleFilter {
@@ -86,10 +108,60 @@ export interface MuscleFilter {
 
 /** Velocities between results further apart than this (s) or going back in time are not computed. */
 const MAX_VELOCITY_DT = 0.25;
+/** Highlight strength (texel alpha) of the hovered / picked element and of the other selected ones. */
+const PICKED_GLOW = 1;
+const SELECTED_GLOW = 0.55;
+/** Fibre striations around a belly (per full turn) and their contrast in the anatomical look. */
+const FIBRE_STRIPES = 7;
+/** Share of a belly's length (from a tendon end) that turns pale and tendinous. */
+const APONEUROSIS_SHARE = 0.2;
 
 /** Landmarks the layer's system will ask its placer for, in order (build the landmark set from these). */
 export function muscleLandmarks(catalogue: unknown, sides?: MuscleSystemOptions['sides']): MuscleLandmark[] {
   return landmarksOf(catalogue, sides ? { sides } : {});
+}
+
+/**
+ * Constant per-vertex fibre coordinates of the bellies (3 floats per vertex): cos and sin of the
+ * angle around the belly's axis (so the fragment shader can draw striations along it without a seam),
+ * and how tendinous the vertex is (1 at an end that carries a tendon, fading to 0 over
+ * APONEUROSIS_SHARE of the length). Tendon vertices stay 0 (their material ignores it).
+ */
+function fibreCoordinates(system: MuscleSystem): Float32Array {
+  const { layout } = system;
+  const out = new Float32Array(layout.vertexCount * 3);
+  const tendinous = (t: number): number => Math.max(0, 1 - t / APONEUROSIS_SHARE) ** 1.5;
+  for (let e = 0; e < system.elements.length; e++) {
+    const o = e * RANGE_STRIDE;
+    const start = layout.ranges[o + RG.bellyVertexStart];
+    const count = layout.ranges[o + RG.bellyVertexCount];
+    const rings = layout.ranges[o + RG.rings];
+    const cone = system.elements[e].model === 'multiAttachment';
+    const sides = cone ? CONE_SIDES : ELLIPSOID_SEGMENTS;
+    const t0 = layout.ranges[o + RG.tendon0VertexCount] > 0;
+    // Cone chains have no cords; their humeral end (the apex) is tendinous anyway.
+    const t1 = cone || layout.ranges[o + RG.tendon1VertexCount] > 0;
+    // Shape vertex order (layout.ts): end vertex, rings of `sides`, other end vertex.
+    for (let k = 0; k < count; k++) {
+      const v = start + k;
+      let t: number;
+      let c = 0;
+      let s = 0;
+      if (k === 0) t = 0;
+      else if (k === count - 1) t = 1;
+      else {
+        const ring = Math.floor((k - 1) / sides);
+        const j = (k - 1) % sides;
+        t = (ring + 1) / (rings + 1);
+        c = Math.cos((2 * Math.PI * j) / sides);
+        s = Math.sin((2 * Math.PI * j) / sides);
+      }
+      out[3 * v] = c;
+      out[3 * v + 1] = s;
+      out[3 * v + 2] = Math.max(t0 ? tendinous(t) : 0, t1 ? tendinous(1 - t) : 0);
+    }
+  }
+  return out;
 }
 
 export class MuscleLayer implements FigureLayer {
@@ -100,14 +172,16 @@ export class MuscleLayer implements FigureLayer {
   private readonly geometry = new BufferGeometry();
   private readonly position: BufferAttribute;
   private readonly normal: BufferAttribute;
-  /** One texel per element: linear RGB of its belly (alpha unused). */
+  /** One texel per element: linear RGB of its belly, A = highlight strength. */
   readonly colorTexture: DataTexture;
-  private readonly muscleMaterial: MeshStandardMaterial;
-  private readonly tendonMaterial: MeshStandardMaterial;
+  private readonly muscleMaterial: MeshPhysicalMaterial;
+  private readonly tendonMaterial: MeshPhysicalMaterial;
+  /** Shader uniform: how much of the anatomical detail (striations, pale ends) shows (less when colouring by state). */
+  private readonly detail = { value: 1 };
   private readonly world: Float32Array;
   private readonly place: LandmarkPlacer;
   private mode: MuscleColorMode;
-  /** Per element: wanted colour (linear RGB), current shortening velocity. */
+  /** Per element: wanted colour (linear RGB) and highlight, current shortening velocity. */
   private readonly wanted: Float32Array;
   private readonly velocity: Float32Array;
   private readonly lastLength: Float32Array;
@@ -116,10 +190,30 @@ export class MuscleLayer implements FigureLayer {
   private readonly lengthStops = scaleStops(LENGTH_SCALE);
   private readonly velocityStops = scaleStops(VELOCITY_SCALE);
   private readonly visible: Uint8Array;
+  /** Per element: 1 when selected (e.g. plotted), for the soft highlight. */
+  private readonly selected: Uint8Array;
+  private picked = -1;
   /** Triangle -> element, for picking. */
   private readonly triangleElement: Int32Array;
+  private readonly nameToElement = new Map<string, number>();
   private frameCount = 0;
   private disposed = false;
+  /**
+   * Clip time (s) of the pose passed to update() when the caller gives none (the player sets this to
+   * its media clock). Without it, the wall clock times the shortening velocity.
+   */
+  timeSource: (() => number) | null = null;
+  /** The whole clip's lengths (muscle-series.ts): when it covers a frame, velocities come from it. */
+  track: MuscleTrack | null = null;
+  /**
+   * Rebuild on the main thread inside update(), so the next render shows this very pose (recording
+   * frame by frame); off, the worker answers later and the last finished frame shows meanwhile.
+   */
+  synchronous = false;
+  private syncEvaluator: MuscleEvaluator | null = null;
+  private syncFrame: MuscleFrame | null = null;
+  /** The frame on screen (a client set, or the synchronous frame). */
+  private shown: MuscleFrame | null = null;
 
   constructor(options: MuscleLayerOptions) {
     this.place = options.place;
@@ -129,11 +223,13 @@ export class MuscleLayer implements FigureLayer {
     this.system = options.system ?? createMuscleSystem(options.catalogue, { rest: restWorld, ...(options.sides ? { sides: options.sides } : {}) });
     const { layout } = this.system;
     const n = this.system.elements.length;
+    this.system.elements.forEach((e, i) => this.nameToElement.set(e.name, i));
     this.world = new Float32Array(landmarks.length * 3);
-    this.wanted = new Float32Array(n * 3);
+    this.wanted = new Float32Array(n * 4);
     this.velocity = new Float32Array(n);
     this.lastLength = new Float32Array(n).fill(Number.NaN);
     this.visible = new Uint8Array(n).fill(1);
+    this.selected = new Uint8Array(n);
     hexToLinear(MUSCLE_RED, this.red, 0);
     this.mode = options.colorMode ?? 'off';
 
@@ -147,31 +243,30 @@ export class MuscleLayer implements FigureLayer {
     this.geometry.setAttribute('position', this.position);
     this.geometry.setAttribute('normal', this.normal);
     this.geometry.setAttribute('muscleId', new BufferAttribute(elementId, 1));
+    this.geometry.setAttribute('muscleFibre', new BufferAttribute(fibreCoordinates(this.system), 3));
     this.geometry.setIndex(new BufferAttribute(layout.indices, 1));
     this.colorTexture = new DataTexture(new Float32Array(n * 4).fill(1), n, 1, RGBAFormat, FloatType);
     this.colorTexture.minFilter = this.colorTexture.magFilter = NearestFilter;
     this.colorTexture.colorSpace = LinearSRGBColorSpace;
     this.colorTexture.needsUpdate = true;
-    this.muscleMaterial = new MeshStandardMaterial({ color: 0xffffff, roughness: 0.62, metalness: 0 });
-    const colors = this.colorTexture;
-    this.muscleMaterial.onBeforeCompile = (shader) => {
-      shader.uniforms.muscleColors = { value: colors };
-      shader.vertexShader = shader.vertexShader
-        .replace('#include <common>', `#include <common>\nattribute float muscleId;\nuniform sampler2D muscleColors;\nvarying vec3 vMuscleColor;`)
-        .replace('#include <begin_vertex>', `#include <begin_vertex>\nvMuscleColor = texture2D(muscleColors, vec2((muscleId + 0.5) / ${n.toFixed(1)}, 0.5)).rgb;`);
-      shader.fragmentShader = shader.fragmentShader
-        .replace('#include <common>', `#include <common>\nvarying vec3 vMuscleColor;`)
-        .replace('#include <color_fragment>', `#include <color_fragment>\ndiffuseColor.rgb *= vMuscleColor;`);
-    };
-    this.muscleMaterial.customProgramCacheKey = () => `sinew-muscle-${n}`;
-    this.tendonMaterial = new MeshStandardMaterial({ color: TENDON_COLOR, roughness: 0.38, metalness: 0 });
+    this.muscleMaterial = createMuscleMaterial(this.colorTexture, n, this.detail);
+    this.tendonMaterial = new MeshPhysicalMaterial({
+      color: TENDON_COLOR,
+      roughness: 0.34,
+      metalness: 0,
+      sheen: 0.5,
+      sheenRoughness: 0.45,
+      sheenColor: new Color('#fff6ea'),
+    });
     this.mesh = new Mesh(this.geometry, [this.muscleMaterial, this.tendonMaterial]);
     this.mesh.name = 'muscles';
+    this.mesh.castShadow = true;
     // The vertices move every frame: a bounding sphere computed once would be stale.
     this.mesh.frustumCulled = false;
     this.mesh.visible = false; // until the first frame arrives
     this.object.add(this.mesh);
     this.object.name = 'muscle-layer';
+    this.setColorMode(this.mode);
 
     this.triangleElement = new Int32Array(layout.indexCount / 3);
     for (let e = 0; e < n; e++) {
@@ -192,22 +287,46 @@ export class MuscleLayer implements FigureLayer {
 
   /**
    * Places the landmarks for `pose` and asks the worker for the muscles. Never waits for it.
-   * `timeSeconds` (clip time) times the shortening velocity; without it the wall clock does.
+   * `timeSeconds` (clip time) times the shortening velocity; without it `timeSource`, else the wall
+   * clock does.
    */
   update(pose: Pose, timeSeconds?: number): void {
     if (this.disposed) return;
     this.place(pose, this.world);
-    this.client.generate(this.world, timeSeconds ?? (typeof performance !== 'undefined' ? performance.now() / 1000 : Number.NaN));
+    const time = timeSeconds ?? (this.timeSource ? this.timeSource() : typeof performance !== 'undefined' ? performance.now() / 1000 : Number.NaN);
+    if (this.synchronous) {
+      this.syncEvaluator ??= createMuscleEvaluator(this.system);
+      this.syncFrame ??= createMuscleFrame(this.system);
+      this.attach(this.syncEvaluator.evaluate(this.world, this.syncFrame), time);
+      return;
+    }
+    this.client.generate(this.world, time);
+  }
+
+  /** World positions of the system's landmarks for `pose` (3 floats each, system order), into out. */
+  placeLandmarks(pose: Pose, out: Float32Array): Float32Array {
+    this.place(pose, out);
+    return out;
   }
 
   get colorMode(): MuscleColorMode {
     return this.mode;
   }
 
+  /** Frames shown so far (the rest frame included). */
+  get framesShown(): number {
+    return this.frameCount;
+  }
+
+  get isDisposed(): boolean {
+    return this.disposed;
+  }
+
   setColorMode(mode: MuscleColorMode): void {
     this.mode = mode;
-    const latest = this.client.latest;
-    if (latest) this.recolor(latest);
+    // Striations and pale ends belong to the anatomical look; on a state scale they would read as values.
+    this.detail.value = mode === 'off' ? 1 : 0.3;
+    this.refreshColors();
   }
 
   /** Shows only the elements the filter accepts (missing sides/regions default to shown). */
@@ -220,6 +339,44 @@ export class MuscleLayer implements FigureLayer {
     this.rebuildGroups();
   }
 
+  /** Whether element e passes the current filter. */
+  isVisible(element: number): boolean {
+    return this.visible[element] === 1;
+  }
+
+  /** Element index of an output name (biceps_brachii_long_r), or -1. */
+  elementIndex(name: string): number {
+    return this.nameToElement.get(name) ?? -1;
+  }
+
+  /** "Biceps brachii, long head (right)" for element e. */
+  elementLabel(element: number): string {
+    return muscleLabel(this.system.elements[element]);
+  }
+
+  /** Rest path length of element e (metres). */
+  restLength(element: number): number {
+    return this.system.elementFloats[element * ELEMENT_FLOAT_STRIDE + EF.restLength];
+  }
+
+  /**
+   * The picking feature's highlight: the hovered or clicked element, lit strongly (null = none).
+   * Takes the output name (biceps_brachii_long_r).
+   */
+  highlight(name: string | null): void {
+    const e = name === null ? -1 : this.elementIndex(name);
+    if (e === this.picked) return;
+    this.picked = e;
+    this.refreshColors();
+  }
+
+  /** The selected elements (e.g. those in the plot), lit softly; replaces the previous selection. */
+  setSelection(elements: Iterable<number>): void {
+    this.selected.fill(0);
+    for (const e of elements) if (e >= 0 && e < this.selected.length) this.selected[e] = 1;
+    this.refreshColors();
+  }
+
   /** Linear RGB of element e's belly as currently shown, into out[o..o+2]. */
   elementColor(e: number, out: Float32Array | number[], o = 0): void {
     const data = this.colorTexture.image.data as Float32Array;
@@ -228,9 +385,20 @@ export class MuscleLayer implements FigureLayer {
     out[o + 2] = data[4 * e + 2];
   }
 
+  /** Highlight strength of element e as currently shown (0 none, 1 picked). */
+  elementGlow(e: number): number {
+    return (this.colorTexture.image.data as Float32Array)[4 * e + 3];
+  }
+
   /** The latest metrics (METRIC_STRIDE floats per element, see src/muscles/types.ts MX), or null. */
   get metrics(): Float32Array | null {
-    return this.client.latest?.metrics ?? null;
+    return this.shown?.metrics ?? null;
+  }
+
+  /** Current path length of element e (metres), NaN before the first frame. */
+  currentLength(element: number): number {
+    const m = this.metrics;
+    return m ? m[element * METRIC_STRIDE + MX.pathLength] : Number.NaN;
   }
 
   /** Shortening velocity of element e in rest lengths per second (0 until two timed frames). */
@@ -240,23 +408,33 @@ export class MuscleLayer implements FigureLayer {
 
   /** The visible muscle under the ray, or null. */
   pick(raycaster: Raycaster): MusclePick | null {
-    if (!this.mesh.visible || !this.object.visible) return null;
+    const shown = this.shown;
+    if (!this.mesh.visible || !this.object.visible || !shown) return null;
     this.geometry.computeBoundingSphere();
     const hits = raycaster.intersectObject(this.mesh, false);
     for (const hit of hits) {
       if (hit.faceIndex === undefined || hit.faceIndex === null) continue;
       const e = this.triangleElement[hit.faceIndex];
       if (!this.visible[e]) continue;
-      const m = this.client.latest!.metrics;
+      const m = shown.metrics;
       const info = this.system.elements[e];
+      const length = m[e * METRIC_STRIDE + MX.pathLength];
+      const title = muscleLabel(info);
       return {
+        kind: 'muscle',
         element: e,
         name: info.name,
+        label: `${title} · ${(length * 100).toFixed(1)} cm`,
+        title,
         muscle: info.muscle,
-        length: m[e * METRIC_STRIDE + MX.pathLength],
+        side: info.side,
+        region: info.region,
+        length,
         strain: m[e * METRIC_STRIDE + MX.strain],
+        restLength: this.restLength(e),
         tendon: hit.faceIndex * 3 >= this.system.layout.muscleIndexCount,
         point: hit.point,
+        distance: hit.distance,
       };
     }
     return null;
@@ -277,50 +455,66 @@ export class MuscleLayer implements FigureLayer {
    */
   attach(frame: MuscleFrame, time: number): void {
     if (this.disposed) return;
+    this.shown = frame;
     this.position.array = frame.positions;
     this.normal.array = frame.normals;
     this.position.needsUpdate = true;
     this.normal.needsUpdate = true;
     this.updateVelocity(frame.metrics, time);
-    this.recolor(frame);
+    this.recolor(frame.metrics);
     this.mesh.visible = true;
     this.frameCount++;
   }
 
   private updateVelocity(metrics: Float32Array, time: number): void {
     const n = this.system.elements.length;
+    const track = this.track;
+    if (track && Number.isFinite(time) && track.covers(time)) {
+      // The whole clip is known: a centred difference over neighbouring frames, the same at any
+      // playback rate, paused or scrubbing.
+      for (let e = 0; e < n; e++) {
+        this.velocity[e] = track.velocityAt(e, time);
+        this.lastLength[e] = metrics[e * METRIC_STRIDE + MX.pathLength];
+      }
+      this.lastTime = time;
+      return;
+    }
     const dt = time - this.lastTime;
     const ok = Number.isFinite(dt) && dt > 0 && dt <= MAX_VELOCITY_DT;
     for (let e = 0; e < n; e++) {
       const L = metrics[e * METRIC_STRIDE + MX.pathLength];
       const rest = this.system.elementFloats[e * ELEMENT_FLOAT_STRIDE + EF.restLength];
       if (ok && Number.isFinite(this.lastLength[e])) this.velocity[e] = -(L - this.lastLength[e]) / (rest * dt);
-      else if (!Number.isFinite(time)) this.velocity[e] = 0;
+      else if (!Number.isFinite(time) || dt !== 0) this.velocity[e] = 0; // no neighbour in time: unknown, shown as none
       this.lastLength[e] = L;
     }
     if (Number.isFinite(time)) this.lastTime = time;
   }
 
-  private recolor(frame: MuscleFrame): void {
+  private refreshColors(): void {
+    if (this.shown) this.recolor(this.shown.metrics);
+  }
+
+  private recolor(metrics: Float32Array): void {
     const n = this.system.elements.length;
     const c = this.wanted;
     for (let e = 0; e < n; e++) {
-      if (this.mode === 'length') muscleStateColor(LENGTH_SCALE, this.lengthStops, frame.metrics[e * METRIC_STRIDE + MX.strain], c, 3 * e);
-      else if (this.mode === 'velocity') muscleStateColor(VELOCITY_SCALE, this.velocityStops, this.velocity[e], c, 3 * e);
+      const o = 4 * e;
+      if (this.mode === 'length') muscleStateColor(LENGTH_SCALE, this.lengthStops, metrics[e * METRIC_STRIDE + MX.strain], c, o);
+      else if (this.mode === 'velocity') muscleStateColor(VELOCITY_SCALE, this.velocityStops, this.velocity[e], c, o);
       else {
-        c[3 * e] = this.red[0];
-        c[3 * e + 1] = this.red[1];
-        c[3 * e + 2] = this.red[2];
+        c[o] = this.red[0];
+        c[o + 1] = this.red[1];
+        c[o + 2] = this.red[2];
       }
+      c[o + 3] = e === this.picked ? PICKED_GLOW : this.selected[e] ? SELECTED_GLOW : 0;
     }
     const data = this.colorTexture.image.data as Float32Array;
     let changed = false;
-    for (let e = 0; e < n; e++) {
-      for (let k = 0; k < 3; k++) {
-        if (data[4 * e + k] !== c[3 * e + k]) {
-          data[4 * e + k] = c[3 * e + k];
-          changed = true;
-        }
+    for (let i = 0; i < 4 * n; i++) {
+      if (data[i] !== c[i]) {
+        data[i] = c[i];
+        changed = true;
       }
     }
     if (changed) this.colorTexture.needsUpdate = true;
@@ -358,6 +552,74 @@ export class MuscleLayer implements FigureLayer {
       1,
     );
   }
+}
+
+/**
+ * The belly material: a physical material (wet sheen, a little clearcoat) whose base colour comes
+ * from the element's texel, with fibre striations and pale tendinous ends scaled by `detail`, and an
+ * emissive glow for highlighted elements (texel alpha).
+ */
+function createMuscleMaterial(colors: DataTexture, n: number, detail: { value: number }): MeshPhysicalMaterial {
+  const material = new MeshPhysicalMaterial({
+    color: 0xffffff,
+    roughness: 0.48,
+    metalness: 0,
+    sheen: 0.7,
+    sheenRoughness: 0.35,
+    sheenColor: new Color('#ff9a8a'),
+    clearcoat: 0.18,
+    clearcoatRoughness: 0.42,
+  });
+  const tendon = hexToLinear(TENDON_COLOR) as number[];
+  const glsl = (x: number): string => x.toFixed(4);
+  material.onBeforeCompile = (shader) => {
+    shader.uniforms.muscleColors = { value: colors };
+    shader.uniforms.muscleDetail = detail;
+    shader.vertexShader = shader.vertexShader
+      .replace(
+        '#include <common>',
+        `#include <common>
+attribute float muscleId;
+attribute vec3 muscleFibre;
+uniform sampler2D muscleColors;
+varying vec4 vMuscleColor;
+varying vec3 vMuscleFibre;`,
+      )
+      .replace(
+        '#include <begin_vertex>',
+        `#include <begin_vertex>
+vMuscleColor = texture2D(muscleColors, vec2((muscleId + 0.5) / ${n.toFixed(1)}, 0.5));
+vMuscleFibre = muscleFibre;`,
+      );
+    shader.fragmentShader = shader.fragmentShader
+      .replace(
+        '#include <common>',
+        `#include <common>
+uniform float muscleDetail;
+varying vec4 vMuscleColor;
+varying vec3 vMuscleFibre;`,
+      )
+      .replace(
+        '#include <color_fragment>',
+        `#include <color_fragment>
+// Fibre bundles: striations around the axis (angle from the interpolated cos/sin: no seam).
+float fibreAngle = atan(vMuscleFibre.y, vMuscleFibre.x);
+float fibre = 0.5 + 0.5 * sin(fibreAngle * ${FIBRE_STRIPES.toFixed(1)});
+vec3 belly = vMuscleColor.rgb * (1.0 - muscleDetail * 0.16 * fibre);
+// Where a belly runs into its tendon it turns pale (aponeurosis).
+float aponeurosis = muscleDetail * smoothstep(0.0, 1.0, vMuscleFibre.z) * 0.8;
+diffuseColor.rgb *= mix(belly, vec3(${glsl(tendon[0])}, ${glsl(tendon[1])}, ${glsl(tendon[2])}), aponeurosis);
+// Highlight: lighter and warm-glowing.
+diffuseColor.rgb = mix(diffuseColor.rgb, vec3(1.0, 0.78, 0.42), 0.35 * vMuscleColor.a);`,
+      )
+      .replace(
+        '#include <emissivemap_fragment>',
+        `#include <emissivemap_fragment>
+totalEmissiveRadiance += vec3(0.55, 0.32, 0.08) * vMuscleColor.a;`,
+      );
+  };
+  material.customProgramCacheKey = () => `sinew-muscle-${n}`;
+  return material;
 }
 
 /** Builds the muscle layer of one figure (see MuscleLayerOptions). */

@@ -1,0 +1,156 @@
+// The app's "Muscles" card: colour by state (off / length / velocity) with its legend, the
+// left/right and upper/lower filters, and the plot panel of the clicked muscles. It drives the
+// player only through its public muscle API (attributes color, muscles, plot; see
+// src/embed/features/muscles.ts) and follows it through its events, so the element stays the one
+// source of truth (a share link or a script that sets the attributes shows up here too).
+import './muscle-panel.css';
+import type { ViewMode } from '../render/layers';
+import { MUSCLE_COLOR_MODES } from '../embed/features/muscles';
+import type { MuscleColorMode } from '../render/muscle-colors';
+import { formatMuscleSelection, parseMuscleSelection } from '../render/muscle-filter';
+import { MuscleLegend } from './muscle-legend';
+import { MusclePlot, type MusclePlotHost } from './muscle-plot';
+
+export type MusclePanelHost = MusclePlotHost & {
+  viewMode: string;
+  readonly viewModes: ViewMode[];
+};
+
+const COLOR_LABELS: Record<MuscleColorMode, [string, string]> = {
+  off: ['Anatomy', 'Anatomical colours'],
+  length: ['Length', 'Colour by length relative to rest length'],
+  velocity: ['Velocity', 'Colour by shortening velocity (concentric / eccentric)'],
+};
+
+const FILTERS = [
+  ['left', 'Left'],
+  ['right', 'Right'],
+  ['upper', 'Upper body'],
+  ['lower', 'Lower body'],
+] as const;
+type FilterKey = (typeof FILTERS)[number][0];
+
+export class MusclePanel {
+  readonly element: HTMLElement;
+  readonly plot: MusclePlot;
+  readonly legend = new MuscleLegend();
+  private readonly colorButtons = new Map<MuscleColorMode, HTMLButtonElement>();
+  private readonly filterBoxes = new Map<FilterKey, HTMLInputElement>();
+  private readonly hint: HTMLDivElement;
+  private readonly body: HTMLDivElement;
+
+  constructor(private readonly player: MusclePanelHost) {
+    const card = document.createElement('section');
+    card.className = 'card muscle-panel';
+    card.id = 'muscle-panel';
+    const h2 = document.createElement('h2');
+    h2.textContent = 'Muscles';
+
+    this.hint = document.createElement('div');
+    this.hint.className = 'muscle-hint';
+    const hintText = document.createElement('p');
+    hintText.textContent = 'See the muscles work: they stretch and shorten with the motion.';
+    const show = document.createElement('button');
+    show.type = 'button';
+    show.className = 'btn';
+    show.id = 'show-muscles';
+    show.textContent = 'Show muscles';
+    show.addEventListener('click', () => (player.viewMode = 'muscles'));
+    this.hint.append(hintText, show);
+
+    this.body = document.createElement('div');
+    this.body.className = 'muscle-body';
+    const colorLabel = document.createElement('div');
+    colorLabel.className = 'muscle-label';
+    colorLabel.textContent = 'Colour';
+    const colors = document.createElement('div');
+    colors.className = 'chips';
+    colors.setAttribute('role', 'group');
+    colors.setAttribute('aria-label', 'Muscle colour');
+    for (const mode of MUSCLE_COLOR_MODES) {
+      const b = document.createElement('button');
+      b.type = 'button';
+      b.className = 'chip';
+      b.dataset.color = mode;
+      b.textContent = COLOR_LABELS[mode][0];
+      b.title = COLOR_LABELS[mode][1];
+      b.addEventListener('click', () => (player.muscleColor = mode));
+      this.colorButtons.set(mode, b);
+      colors.append(b);
+    }
+
+    const showLabel = document.createElement('div');
+    showLabel.className = 'muscle-label';
+    showLabel.textContent = 'Show';
+    const filters = document.createElement('div');
+    filters.className = 'muscle-filters';
+    for (const [key, text] of FILTERS) {
+      const label = document.createElement('label');
+      label.className = 'check';
+      const box = document.createElement('input');
+      box.type = 'checkbox';
+      box.dataset.filter = key;
+      box.addEventListener('change', () => this.writeFilter());
+      const span = document.createElement('span');
+      span.textContent = text;
+      label.append(box, span);
+      this.filterBoxes.set(key, box);
+      filters.append(label);
+    }
+
+    const plotLabel = document.createElement('div');
+    plotLabel.className = 'muscle-label';
+    plotLabel.textContent = 'Plot';
+    this.plot = new MusclePlot(player);
+    this.body.append(colorLabel, colors, this.legend.element, showLabel, filters, plotLabel, this.plot.element);
+    card.append(h2, this.hint, this.body);
+    this.element = card;
+
+    player.addEventListener('musclecolorchange', () => this.refreshColor());
+    player.addEventListener('musclefilterchange', () => this.refreshFilter());
+    player.addEventListener('viewmodechange', () => this.refreshView());
+    player.addEventListener('viewmodeschange', () => this.refreshView());
+    this.refreshColor();
+    this.refreshFilter();
+    this.refreshView();
+  }
+
+  private refreshColor(): void {
+    const mode = this.player.muscleColor;
+    for (const [m, b] of this.colorButtons) b.setAttribute('aria-pressed', String(m === mode));
+    this.legend.show(mode);
+  }
+
+  private refreshFilter(): void {
+    const selection = parseMuscleSelection(this.player.muscles, []);
+    if (selection.nothing) {
+      // 'none' says nothing about which boxes led there: keep them if they do mean nothing.
+      const get = (k: FilterKey) => this.filterBoxes.get(k)!.checked;
+      if ((!get('left') && !get('right')) || (!get('upper') && !get('lower'))) return;
+      for (const box of this.filterBoxes.values()) box.checked = false;
+      return;
+    }
+    for (const [key, box] of this.filterBoxes) box.checked = selection[key];
+  }
+
+  private writeFilter(): void {
+    const get = (k: FilterKey) => this.filterBoxes.get(k)!.checked;
+    this.player.muscles = formatMuscleSelection({ left: get('left'), right: get('right'), upper: get('upper'), lower: get('lower') }, this.player.muscles);
+  }
+
+  private refreshView(): void {
+    const mode = this.player.viewModes.find((m) => m.id === this.player.viewMode);
+    const on = !!mode?.layers.includes('muscles');
+    this.hint.hidden = on;
+    this.body.classList.toggle('dimmed', !on);
+  }
+}
+
+/** Builds the card and puts it into the side panel, after the figures card. */
+export function mountMusclePanel(player: MusclePanelHost, side: Element): MusclePanel {
+  const panel = new MusclePanel(player);
+  const first = side.querySelector('.card');
+  if (first) first.after(panel.element);
+  else side.prepend(panel.element);
+  return panel;
+}

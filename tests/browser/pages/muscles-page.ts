@@ -1,0 +1,41 @@
+// Test page for the muscle views (tests/browser/muscles.test.ts): a bare <sinew-player> (no app
+// chrome) showing 'muscles' (anatomical bones + muscles) or 'muscles-only'. Files come from the
+// server root (public/). Query: asf, amc (URLs, default the punch clip 02_05), rest=1 (a two-frame
+// motion of zeros: the ASF rest pose), view (default 'muscles'), cam (default 'front'), color
+// (off | length | velocity), muscles (the element's filter attribute).
+import '../../../src/embed/sinew-player.ts';
+import { parseAsf } from '../../../src/formats/index.ts';
+import { registerAnatomyViews } from '../../../src/render/anatomy-layer.ts';
+import { registerMuscleViews } from '../../../src/render/muscle-layer-kind.ts';
+
+// The page lives below the server root: point both layers at the root's asset (one fetch, one fit).
+registerAnatomyViews({ assetUrl: '/anatomy/sinew-bones.bin' });
+registerMuscleViews({ assetUrl: '/anatomy/sinew-bones.bin' });
+
+/** Two frames of zeros for every channel: FK of that is the ASF rest pose. */
+function restMotion(asfText: string): string {
+  const asf = parseAsf(asfText, 'rest.asf');
+  const lines = [':FULLY-SPECIFIED', ':DEGREES'];
+  for (const frame of [1, 2]) {
+    lines.push(String(frame), `root ${asf.root.order.map(() => '0').join(' ')}`);
+    for (const b of asf.bones) if (b.dof.length) lines.push(`${b.name} ${b.dof.map(() => '0').join(' ')}`);
+  }
+  return lines.join('\n') + '\n';
+}
+
+const q = new URLSearchParams(location.search);
+const asfUrl = q.get('asf') ?? '/clips/02/02.asf';
+const player = document.createElement('sinew-player');
+player.setAttribute('view-mode', q.get('view') ?? 'muscles');
+player.setAttribute('camera-preset', q.get('cam') ?? 'front');
+for (const name of ['color', 'muscles', 'plot']) {
+  const v = q.get(name);
+  if (v !== null) player.setAttribute(name, v);
+}
+document.body.append(player);
+if (q.get('rest')) {
+  const text = await (await fetch(asfUrl)).text();
+  void player.load({ asf: { name: 'rest.asf', text }, amc: { name: 'rest.amc', text: restMotion(text) } });
+} else {
+  void player.load({ asf: asfUrl, amc: q.get('amc') ?? '/clips/02/02_05.amc' });
+}
