@@ -6,6 +6,8 @@ import type { SinewPlayer } from '../embed/sinew-player';
 import type { FigureInfo, LoadEventDetail, SinewErrorDetail } from '../embed/sinew-player';
 import type { ClipInput } from '../embed/clip';
 import { formatTime } from '../embed/features/controls';
+import type { PlayerNoticeDetail } from '../embed/features/notice';
+import { BonePanel } from './bone-panel';
 import { BUNDLED_CLIPS, DEFAULT_CLIP } from './share-clips';
 import { planDrop } from './drop';
 
@@ -43,12 +45,17 @@ export class App {
   private pendingAsf: File | TextSource | null = null;
   private loadedSkeletons: TextSource[] = [];
   private dragDepth = 0;
+  /** Name, ASF bone and joint angles of the bone clicked in the player. */
+  bonePanel: BonePanel | null = null;
 
   constructor(readonly player: SinewPlayer) {}
 
   start(initial: ClipInput[] | null = sampleInputs({ id: DEFAULT_CLIP, title: '', clips: [DEFAULT_CLIP] })): void {
     this.player.addEventListener('load', (e) => this.onLoad((e as CustomEvent<LoadEventDetail>).detail));
     this.player.addEventListener('error', (e) => this.showError((e as unknown as CustomEvent<SinewErrorDetail>).detail));
+    // E.g. a non-CMU skeleton shown as sticks instead of anatomical bones.
+    this.player.addEventListener('notice', (e) => this.showNotice((e as CustomEvent<PlayerNoticeDetail>).detail.message));
+    this.bonePanel = new BonePanel(this.player, document.querySelector<HTMLElement>('aside.side')!);
     this.setupFilePicker();
     this.setupDragAndDrop();
     this.setupSamples();
@@ -198,6 +205,7 @@ export class App {
       if ((document.getElementById('about') as HTMLDialogElement).open) return;
       if (e.key === 'Escape') {
         this.dismissErrors();
+        this.player.select(null);
         return;
       }
       this.player.handleKey(e);

@@ -45,8 +45,10 @@ describe('the app page', () => {
     expect(about).toContain('The database was created with funding from NSF EIA-0196217.');
   });
 
-  it('draws the skeleton where its joints project, and only there', async () => {
+  it('draws the stick skeleton where its joints project, and only there', async () => {
     const s = await openApp();
+    // 'sticks': the stick skeleton runs through every joint (the anatomical bones: tests/browser/anatomy*.test.ts).
+    await s.page.evaluate(() => (document.querySelector('sinew-player')!.viewMode = 'sticks'));
     await pauseAt(s.page, 1.0);
     const joints = (await projectJoints(s.page)).filter((j) => j.visible);
     expect(joints.length).toBe(31);
@@ -216,7 +218,8 @@ describe('loading files', () => {
     expect(info.map((f) => f.amcFile)).toEqual(['60_01.amc', '02_01.amc']);
     expect(info[0].color).not.toBe(info[1].color);
     expect(await s.page.isHidden('#notice')).toBe(true);
-    // Both figures are drawn: the second one's joints hit its own (blue) colour.
+    // Both figures are drawn: the second one's joints hit its own (blue) colour (sticks pass through every joint).
+    await s.page.evaluate(() => (document.querySelector('sinew-player')!.viewMode = 'sticks'));
     await pauseAt(s.page, 1.0);
     const joints = (await projectJoints(s.page, 1)).filter((j) => j.visible);
     expect(joints.length).toBeGreaterThan(20);
