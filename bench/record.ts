@@ -5,7 +5,7 @@
 //   export h264 webcodecs WxH   the same through the WebCodecs fast path
 // Export should reach >= 80 % of min(render, encode): rendering the next chunk overlaps encoding.
 //
-//   npm run bench -- --filter h264        (registered in bench/run.ts), or npx tsx bench/record.ts [--json]
+//   npm run bench -- --filter recording   (registered in bench/run.ts), or npx tsx bench/record.ts [--json]
 import { openRecordLab } from './record-lab.ts';
 import type { RecordLabApi } from '../tests/browser/pages/record-lab.ts';
 import type { BenchRecord } from './harness.ts';

@@ -160,6 +160,18 @@ describe('recording (synthetic scene)', () => {
     });
   }
 
+  for (const encoder of ['ffmpeg', 'webcodecs'] as const) {
+    it(`a failing frame source (${encoder}) rejects naming the frame, and the recorder recovers`, async () => {
+      const r = await record({ format: 'mp4', fps: 30, width: 640, height: 360, seconds: 3, encoder, failAtFrame: 40 });
+      expect(r.ok).toBe(false);
+      expect(r.error).toMatchObject({ code: 'source-failed' });
+      expect(r.error!.message).toBe('Rendering frame 40 failed: synthetic failure at frame 40');
+      const again = await record({ format: 'mp4', fps: 30, width: 640, height: 360, seconds: 0.5, encoder });
+      expectSucceeded(again);
+      expect(await probe(again.id, 'mp4')).toMatchObject({ frameCount: 15 });
+    });
+  }
+
   it('rejects options no encoder can honour, naming the problem', async () => {
     const odd = await record({ format: 'mp4', fps: 30, width: 641, height: 360, seconds: 1 });
     expect(odd.error).toMatchObject({ code: 'bad-options' });

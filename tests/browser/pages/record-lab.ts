@@ -180,6 +180,8 @@ export interface LabRecordRequest {
   webmCodec?: RecordOptions['webmCodec'];
   /** Abort once this many frames have been rendered. */
   cancelAtRendered?: number;
+  /** renderFrame throws at this frame. */
+  failAtFrame?: number;
 }
 
 export interface LabRecordResult {
@@ -205,6 +207,7 @@ async function record(req: LabRecordRequest): Promise<LabRecordResult> {
     height: inner.height,
     frameCount: inner.frameCount,
     renderFrame(k, target) {
+      if (k === req.failAtFrame) throw new Error(`synthetic failure at frame ${k}`);
       inner.renderFrame(k, target);
       rendered++;
       if (req.cancelAtRendered !== undefined && rendered >= req.cancelAtRendered) controller.abort();
