@@ -10,6 +10,7 @@ import type { PlayerNoticeDetail } from '../embed/features/notice';
 import { BonePanel } from './bone-panel';
 import { BUNDLED_CLIPS, DEFAULT_CLIP } from './share-clips';
 import { planDrop } from './drop';
+import { ShareUi } from './share-ui';
 
 /** A skeleton the user dropped and that waits for its motion, or one reused from a loaded figure. */
 interface TextSource {
@@ -47,6 +48,8 @@ export class App {
   private dragDepth = 0;
   /** Name, ASF bone and joint angles of the bone clicked in the player. */
   bonePanel: BonePanel | null = null;
+  /** Share links: what the address names, the address following the view, the Share button. */
+  share: ShareUi | null = null;
 
   constructor(readonly player: SinewPlayer) {}
 
@@ -66,7 +69,9 @@ export class App {
     spread.checked = this.player.spread;
     spread.addEventListener('change', () => (this.player.spread = spread.checked));
     this.renderFigures([]);
-    if (initial) this.load(initial, false);
+    // What the address names (a share link), else `initial`; then the address follows the view.
+    this.share = new ShareUi(this.player, this, $('share-button'), $('stage'));
+    void this.share.start(initial);
   }
 
   /** Load pairs; errors are shown by the error event handler. */
@@ -266,7 +271,7 @@ export class App {
   }
 
   /** The error panel: newest on top, each dismissable; the player keeps playing underneath. */
-  showError(detail: SinewErrorDetail): void {
+  showError(detail: SinewErrorDetail, heading?: string): void {
     const box = $('errors');
     const panel = document.createElement('div');
     panel.className = 'error';
@@ -280,11 +285,12 @@ export class App {
     const title = document.createElement('strong');
     title.className = 'error-title';
     title.textContent =
-      detail.type === 'mismatch'
+      heading ??
+      (detail.type === 'mismatch'
         ? 'This motion does not fit the skeleton'
         : detail.file
           ? `Could not load ${detail.file}`
-          : 'Could not load the files';
+          : 'Could not load the files');
     const message = document.createElement('p');
     message.className = 'error-message';
     message.textContent = detail.message;

@@ -431,6 +431,11 @@ export interface ShareStateSyncOptions {
   delayMs?: number;
   setTimer?: (callback: () => void, ms: number) => unknown;
   clearTimer?: (handle: unknown) => void;
+  /**
+   * The address for a state, from the current one. Default: the same address with the state's
+   * fragment (withFragment); the app also rewrites the query when the clips change.
+   */
+  formatUrl?: (href: string, state: ShareState) => string;
 }
 
 /**
@@ -448,6 +453,7 @@ export class ShareStateSync {
   private readonly delayMs: number;
   private readonly setTimer: (callback: () => void, ms: number) => unknown;
   private readonly clearTimer: (handle: unknown) => void;
+  private readonly formatUrl: (href: string, state: ShareState) => string;
 
   constructor(
     private readonly history: HistoryLike,
@@ -457,6 +463,7 @@ export class ShareStateSync {
     this.delayMs = options.delayMs ?? 250;
     this.setTimer = options.setTimer ?? ((cb, ms) => globalThis.setTimeout(cb, ms));
     this.clearTimer = options.clearTimer ?? ((h) => globalThis.clearTimeout(h as ReturnType<typeof setTimeout>));
+    this.formatUrl = options.formatUrl ?? ((href, state) => withFragment(href, formatFragment(state)));
   }
 
   /** Whether a state is waiting to be written. */
@@ -483,7 +490,7 @@ export class ShareStateSync {
     const state = this.pendingState;
     this.pendingState = undefined;
     if (state === undefined) return;
-    const next = withFragment(this.location.href, formatFragment(state));
+    const next = this.formatUrl(this.location.href, state);
     if (next !== this.location.href) this.history.replaceState(this.history.state, '', next);
   }
 
