@@ -1,4 +1,4 @@
-import { defineConfig } from 'vite';
+import { defineConfig, type Plugin } from 'vite';
 import { resolve } from 'node:path';
 
 // One config for the app, the embed page and the widget module.
@@ -15,7 +15,27 @@ function canOpenBrowser(): boolean {
   return Boolean(process.env.DISPLAY || process.env.WAYLAND_DISPLAY);
 }
 
+/** Built name of the library entry (src/embed/widget.ts): dist/sinew-player.js, imported by pages. */
+const WIDGET_ENTRY = 'sinew-player';
+
+/**
+ * In dev, /sinew-player.js (what examples/index.html imports, as a page elsewhere would) is the
+ * library entry's source; the build writes the real file.
+ */
+function widgetModuleInDev(): Plugin {
+  return {
+    name: 'sinew-widget-dev',
+    configureServer(server) {
+      server.middlewares.use((req, _res, next) => {
+        if (req.url?.split('?')[0] === `/${WIDGET_ENTRY}.js`) req.url = '/src/embed/widget.ts';
+        next();
+      });
+    },
+  };
+}
+
 export default defineConfig({
+  plugins: [widgetModuleInDev()],
   base: './',
   build: {
     target: 'es2022',
@@ -26,6 +46,17 @@ export default defineConfig({
     rollupOptions: {
       input: {
         main: resolve(import.meta.dirname, 'index.html'),
+        // The teaching example; it imports ../sinew-player.js like any page would (vite-ignore).
+        examples: resolve(import.meta.dirname, 'examples/index.html'),
+        // The ES module pages import (a small facade over the chunks it shares with the app). Every
+        // asset URL in those chunks (worker, ffmpeg core, anatomy) is relative to the chunk itself
+        // (base './'), so the module works from any page on any host.
+        [WIDGET_ENTRY]: resolve(import.meta.dirname, 'src/embed/widget.ts'),
+      },
+      // Keep the library entry's exports (an app build may drop an entry's exports by default).
+      preserveEntrySignatures: 'exports-only',
+      output: {
+        entryFileNames: (chunk) => (chunk.name === WIDGET_ENTRY ? `${WIDGET_ENTRY}.js` : 'assets/[name]-[hash].js'),
       },
     },
   },

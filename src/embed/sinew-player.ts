@@ -2,15 +2,16 @@
 // created WebGL renderer). Built from feature mixins, each owning its attributes, properties and
 // events (see ./features/*.ts and README "Embedding"):
 //
-//   loading   load({asf, amc} | [...], {add}), figures, removeFigure(i), clear();
-//             attributes asf, amc, frame-rate; events load, error
+//   loading   load({asf, amc} | [...], {add}), figures, removeFigure(i), clear(), busy;
+//             attributes asf, amc, frame-rate; events load, error, progress
 //   playback  play(), pause(), togglePlay(), seek(s), stepFrame(n), currentTime, duration,
-//             frameCount, frameRate, currentFrame, paused, playbackRate, loop;
-//             attributes autoplay, loop, playback-rate; events play, pause, timeupdate, ended,
+//             frameCount, frameRate, currentFrame, paused, playbackRate (= speed), loop;
+//             attributes autoplay, loop, speed; events play, pause, timeupdate, ended,
 //             ratechange, loopchange
-//   view      viewMode, viewModes; attribute view-mode; events viewmodechange, viewmodeschange
-//   camera    cameraPreset, setCameraPreset(p), rotateView(az, el), cameraOrbit;
-//             attribute camera-preset; event camerachange
+//   view      viewMode (= view), viewModes; attribute view (alias view-mode); events
+//             viewmodechange, viewmodeschange
+//   camera    cameraPreset, setCameraPreset(p), rotateView(az, el), cameraOrbit, camera;
+//             attribute camera (preset or orbit:..., alias camera-preset); event camerachange
 //   controls  attribute controls (transport bar and toolbars inside the element)
 //   keyboard  handleKey(event) (and the element's own keydown when focused)
 //   capture   renderFrameAt(s, w, h, rgba), capturePixels(), projectJoint(figure, bone)
@@ -22,6 +23,10 @@
 //             skeleton drawn as sticks in the 'skeleton' view
 //   loop range loopRange ([from, to] seconds or null: A-B repeat); event looprangechange
 //   clip data clipData(i) ({asfText, asf, amc, origin}), jointPositions(i, s) — for share links
+//   widget    attributes start, end (the range played), time (first position), alt, poster,
+//             loading="lazy|eager" (nothing heavy before it is near the viewport); off-screen
+//             pause; toBlob(); an error message over the view — ./features/widget-*.ts
+//             The whole surface is data in docs/player-api.json (rendered into the README).
 
 import '../render'; // registers the built-in view modes
 import { CameraFeature } from './features/camera';
@@ -35,14 +40,23 @@ import { NoticeFeature } from './features/notice';
 import { PickingFeature } from './features/picking';
 import { PlaybackFeature } from './features/playback';
 import { ViewFeature } from './features/view';
+import { WidgetAttributesFeature } from './features/widget-attributes';
+import { WidgetFaceFeature } from './features/widget-face';
+import { LazyFeature } from './features/widget-lazy';
 import { SinewPlayerBase } from './player-base';
 import { RecordFeature } from './record-feature';
 
-export class SinewPlayer extends ClipDataFeature(
-  LoopRangeFeature(
-    RecordFeature(
-      NoticeFeature(
-        PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))))))),
+export class SinewPlayer extends WidgetFaceFeature(
+  LazyFeature(
+    WidgetAttributesFeature(
+      ClipDataFeature(
+        LoopRangeFeature(
+          RecordFeature(
+            NoticeFeature(
+              PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))))))),
+            ),
+          ),
+        ),
       ),
     ),
   ),

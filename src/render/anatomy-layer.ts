@@ -29,8 +29,12 @@ import { registerLayer, registerViewMode, type FigureLayer, type FigureLayerCont
 import { skeletonLayer } from './skeleton-layer';
 
 export const ANATOMY_LAYER_ID = 'anatomy-bones';
-/** Served from public/anatomy/ (relative to the page, so the app works under any base path). */
-export const DEFAULT_ANATOMY_URL = 'anatomy/sinew-bones.bin';
+/**
+ * Served from public/anatomy/. Resolved against this module, not the page: Vite rewrites the
+ * public path relative to the built chunk, so the app under any base path, embed.html and
+ * dist/sinew-player.js imported by a page elsewhere all find it next to themselves.
+ */
+export const DEFAULT_ANATOMY_URL = new URL('/anatomy/sinew-bones.bin', import.meta.url).href;
 
 /** Bone colour (sRGB): ivory, a little warm. */
 export const BONE_COLOR = '#e8dcc2';
@@ -215,7 +219,7 @@ export class AnatomyBoneLayer implements FigureLayer {
 }
 
 export interface AnatomyLayerOptions {
-  /** URL of the bone asset (default 'anatomy/sinew-bones.bin', relative to the page). */
+  /** URL of the bone asset (default DEFAULT_ANATOMY_URL: anatomy/sinew-bones.bin next to the app's files). */
   assetUrl?: string;
   /** Tint each figure's bones a little toward its colour (tells figures apart). Default true. */
   tint?: boolean;

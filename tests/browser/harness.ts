@@ -88,6 +88,11 @@ export interface OpenOptions {
   deviceScaleFactor?: number;
   /** Run before any page script (e.g. to stub something). */
   initScript?: string;
+  /**
+   * Extra HTML pages on the app's origin, by path relative to its base URL (e.g. a test page that
+   * imports sinew-player.js as any site would): served by the browser context, not the server.
+   */
+  pages?: Record<string, string>;
 }
 
 export interface PageSession {
@@ -119,6 +124,9 @@ export async function openPage(browser: Browser, server: AppServer, path = '', o
   const consoleMessages: string[] = [];
   const requests: string[] = [];
   context.on('request', (request) => requests.push(request.url()));
+  for (const [path, html] of Object.entries(options.pages ?? {})) {
+    await context.route(new URL(path, server.url).href, (route) => route.fulfill({ contentType: 'text/html; charset=utf-8', body: html }));
+  }
   const page = await context.newPage();
   if (options.initScript) await page.addInitScript(options.initScript);
   page.on('console', (message: ConsoleMessage) => {

@@ -1,0 +1,182 @@
+// Widget feature: many players on one page stay cheap.
+//
+//   loading="lazy"   nothing heavy starts before the player comes within NEAR_MARGIN_PX of the
+//                    viewport: no clip fetch (asf/amc attributes wait), no WebGL context, hence no
+//                    anatomy asset and no muscle worker either. Explicit calls (load(), toBlob(),
+//                    record()) still work. Default "eager" (as for <img>).
+//   off screen       a playing player that leaves the viewport pauses, and resumes when it is back
+//                    (unless someone played or paused it in between).
+//   far away         a player outside the near zone for RELEASE_AFTER_MS gives its WebGL context back
+//                    (browsers allow about 16 per page); the camera view is kept and the scene is
+//                    rebuilt when it comes near again.
+//
+// The page's players share two IntersectionObservers (near zone, viewport) instead of two each.
+
+import type { Orbit, Stage } from '../../render';
+import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
+import type { CameraApi } from './camera';
+import type { LoadingApi } from './loading';
+import type { PlaybackApi } from './playback';
+
+type Needs = SinewPlayerBase & PlaybackApi & CameraApi & LoadingApi;
+
+/** How close (CSS px) to the viewport a lazy player starts loading. */
+export const NEAR_MARGIN_PX = 200;
+/** How long a player stays outside the near zone before its WebGL context is released. */
+export const RELEASE_AFTER_MS = 4000;
+
+export type LoadingMode = 'lazy' | 'eager';
+
+export interface LazyApi {
+  /** The `loading` attribute: 'lazy' or 'eager' (default). */
+  loading: LoadingMode;
+  /** True while the player holds a WebGL context (diagnostics: lazy and far players hold none). */
+  readonly rendererActive: boolean;
+}
+
+type Watch = (entry: IntersectionObserverEntry) => void;
+
+/** One IntersectionObserver per margin for all players of the page. */
+class SharedObserver {
+  private observer: IntersectionObserver | null = null;
+  private readonly watchers = new Map<Element, Watch>();
+
+  constructor(private readonly rootMargin: string) {}
+
+  watch(target: Element, callback: Watch): void {
+    this.observer ??= new IntersectionObserver(
+      (entries) => {
+        for (const entry of entries) this.watchers.get(entry.target)?.(entry);
+      },
+      { rootMargin: this.rootMargin },
+    );
+    this.watchers.set(target, callback);
+    this.observer.observe(target);
+  }
+
+  unwatch(target: Element): void {
+    this.watchers.delete(target);
+    this.observer?.unobserve(target);
+  }
+}
+
+const nearZone = new SharedObserver(`${NEAR_MARGIN_PX}px`);
+const viewport = new SharedObserver('0px');
+
+export function LazyFeature<T extends PlayerConstructor<Needs>>(Base: T) {
+  abstract class Lazy extends Base implements LazyApi {
+    static override get observedAttributes(): string[] {
+      return [...super.observedAttributes, 'loading'];
+    }
+
+    /** Within NEAR_MARGIN_PX of the viewport; null until the observer has said. */
+    private near: boolean | null = null;
+    private onScreen: boolean | null = null;
+    /** Paused by leaving the viewport (so coming back resumes). */
+    private autoPaused = false;
+    /** An asf/amc load waits for the player to come near. */
+    private heldAttributeLoad = false;
+    private releaseTimer = 0;
+    /** The camera of a released stage, restored when it is rebuilt. */
+    private savedCamera: { preset: string | null; orbit: Orbit | null } | null = null;
+
+    /** Reflects the `loading` attribute: 'lazy' or 'eager' (anything else reads as 'eager'). */
+    get loading(): LoadingMode {
+      return this.getAttribute('loading') === 'lazy' ? 'lazy' : 'eager';
+    }
+
+    set loading(mode: LoadingMode) {
+      this.setAttribute('loading', mode === 'lazy' ? 'lazy' : 'eager');
+    }
+
+    get rendererActive(): boolean {
+      return this.stage !== null;
+    }
+
+    protected override get deferHeavyWork(): boolean {
+      return super.deferHeavyWork || (this.loading === 'lazy' && this.near !== true);
+    }
+
+    override connectedCallback(): void {
+      super.connectedCallback();
+      if (this.deferHeavyWork && this.getAttribute('asf') && this.getAttribute('amc') && this.figures.length === 0) {
+        this.heldAttributeLoad = true;
+      }
+      nearZone.watch(this, (entry) => this.setNear(entry.isIntersecting));
+      viewport.watch(this, (entry) => this.setOnScreen(entry.isIntersecting));
+      this.addEventListener('play', this.onPlay);
+    }
+
+    override disconnectedCallback(): void {
+      super.disconnectedCallback();
+      nearZone.unwatch(this);
+      viewport.unwatch(this);
+      this.removeEventListener('play', this.onPlay);
+      clearTimeout(this.releaseTimer);
+      this.near = null;
+      this.onScreen = null;
+    }
+
+    override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
+      super.attributeChangedCallback(name, old, value);
+      if ((name === 'asf' || name === 'amc') && old !== value && this.deferHeavyWork) this.heldAttributeLoad = true;
+      if (name === 'loading' && old !== value && !this.deferHeavyWork) this.startHeldWork();
+    }
+
+    protected override stageCreated(stage: Stage): void {
+      super.stageCreated(stage);
+      const saved = this.savedCamera;
+      this.savedCamera = null;
+      if (!saved || this.playerFigures.length === 0) return;
+      // The camera feature framed this scene already (for the first stage); put the user's view back.
+      if (saved.preset) this.setCameraPreset(saved.preset as never, { instant: true });
+      else if (saved.orbit) stage.rig.setOrbit(saved.orbit, true);
+    }
+
+    protected override clipsLoaded(replaced: boolean): void {
+      super.clipsLoaded(replaced);
+      // Near but not yet visible: build the scene and draw once now, so it is ready when it scrolls in.
+      if (this.near && this.playerFigures.length > 0 && !this.stage) this.renderNow();
+    }
+
+    private setNear(near: boolean): void {
+      if (near === this.near) return;
+      this.near = near;
+      clearTimeout(this.releaseTimer);
+      if (near) this.startHeldWork();
+      else this.releaseTimer = window.setTimeout(() => this.release(), RELEASE_AFTER_MS);
+    }
+
+    private startHeldWork(): void {
+      if (this.heldAttributeLoad) {
+        this.heldAttributeLoad = false;
+        this.queueAttributeLoad();
+      }
+      this.requestRender();
+    }
+
+    private setOnScreen(onScreen: boolean): void {
+      if (onScreen === this.onScreen) return;
+      this.onScreen = onScreen;
+      if (!onScreen && !this.paused && !this.hasAttribute('recording')) {
+        this.pause();
+        this.autoPaused = true; // after pause(): its event must not clear the flag
+      } else if (onScreen && this.autoPaused) {
+        this.autoPaused = false;
+        this.play();
+      }
+    }
+
+    private readonly onPlay = (): void => {
+      this.autoPaused = false;
+    };
+
+    /** Give the WebGL context back while far from the viewport (never mid-recording). */
+    private release(): void {
+      if (this.near || !this.stage || this.hasAttribute('recording')) return;
+      this.savedCamera = { preset: this.cameraPreset, orbit: this.cameraOrbit };
+      this.destroyStage();
+    }
+  }
+  return Lazy;
+}
