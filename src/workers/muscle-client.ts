@@ -5,8 +5,9 @@
 // dropped, so the muscles never lag behind by more than one frame).
 //
 // Fallback: when Worker is unavailable, when creating it fails, when it reports an error, or when it
-// does not answer within `deadAfterMs`, the client runs the same evaluator on the main thread
-// (synchronously inside generate()). `mode` says which path is in use.
+// does not answer within `deadAfterMs` of event-loop time (a busy main thread is not a dead worker),
+// the client runs the same evaluator on the main thread (synchronously inside generate()). `mode`
+// says which path is in use.
 import { createMuscleEvaluator, createMuscleFrame, type MuscleEvaluator } from '../muscles/evaluate.ts';
 import type { MuscleFrame, MuscleSystem } from '../muscles/types.ts';
 import { frameTransfer, type MuscleFrameMessage, type MuscleFrameSet, type MuscleReply, type MuscleRequest } from './muscle-protocol.ts';
@@ -39,6 +40,9 @@ export interface MuscleClientOptions {
 export type MuscleFrameListener = (frame: MuscleFrame, id: number, tag: number) => void;
 
 type SlotState = 'free' | 'busy' | 'shown';
+
+/** A watchdog timer this late (ms) found the main thread busy, not the worker dead (see armWatchdog). */
+const WATCHDOG_SLACK_MS = 100;
 
 const now = (): number => (typeof performance !== 'undefined' ? performance.now() : Date.now());
 
@@ -135,9 +139,6 @@ export class MuscleClient {
     const n = this.pending.length;
     if (world.length < n) throw new RangeError(`MuscleClient: world has ${world.length} values, expected ${n} (3 per landmark)`);
     const request = ++this.requests;
-    if (this.worker && this.inFlight >= 0 && now() - this.postedAt > this.deadAfterMs) {
-      this.die(`worker did not answer within ${this.deadAfterMs} ms`);
-    }
     if (this.worker && this.inFlight >= 0) {
       for (let i = 0; i < n; i++) this.pending[i] = world[i];
       this.hasPending = true;
@@ -163,6 +164,8 @@ export class MuscleClient {
   /** Stops the worker and drops the buffers. */
   dispose(): void {
     this.disposed = true;
+    if (this.watchdog !== null) clearTimeout(this.watchdog);
+    this.watchdog = null;
     this.worker?.terminate();
     this.worker = null;
     this.evaluator = null;
@@ -196,6 +199,7 @@ export class MuscleClient {
       this.inFlightRequest = request;
       this.inFlightTag = tag;
       this.postedAt = now();
+      this.armWatchdog(this.deadAfterMs);
       const m = this.message;
       m.id = id;
       m.slot = slot;
@@ -209,6 +213,24 @@ export class MuscleClient {
     this.evaluator!.evaluate(set.world, set, this.evalOptions);
     this.finish(slot, id, request, tag);
   }
+
+  /**
+   * Declares the worker dead when a frame is not back within deadAfterMs of event-loop time. A
+   * timer that fires late means the main thread itself was busy (shader compiles, a long load):
+   * the reply may be queued right behind it, so give the loop a short turn before judging.
+   */
+  private armWatchdog(ms: number): void {
+    if (this.watchdog !== null) clearTimeout(this.watchdog);
+    const id = this.inFlightId;
+    const due = now() + ms;
+    this.watchdog = setTimeout(() => {
+      this.watchdog = null;
+      if (this.disposed || !this.worker || this.inFlight < 0 || this.inFlightId !== id) return;
+      if (now() - due > WATCHDOG_SLACK_MS) this.armWatchdog(WATCHDOG_SLACK_MS);
+      else this.die(`worker did not answer within ${this.deadAfterMs} ms`);
+    }, ms);
+  }
+  private watchdog: ReturnType<typeof setTimeout> | null = null;
 
   private receive(reply: MuscleReply): void {
     if (this.disposed) return;
