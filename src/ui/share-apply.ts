@@ -80,23 +80,37 @@ export interface ShareApplyResult {
   state: ShareState;
 }
 
-/** The muscle colour / selection API of the player, when it has one (the muscle feature adds it). */
+/**
+ * The muscle colour / selection API of the player (./features/muscles.ts), checked for at run time
+ * so these functions also drive a player built without it. `sel` is the plotted (highlighted)
+ * muscles: `name` for figure 0, `k:name` for figure k, as the element's `plot` attribute writes them.
+ */
 interface MuscleStateApi {
-  color?: string;
-  colorModes?: readonly string[];
-  selectedMuscles?: readonly string[];
+  muscleColor?: string;
+  plot?: Array<{ figure: number; name: string }>;
 }
 
-function muscleApi(player: SinewPlayer): MuscleStateApi & object {
+function muscleApi(player: SinewPlayer): MuscleStateApi {
   return player as unknown as MuscleStateApi;
 }
 
 function hasColor(player: SinewPlayer): boolean {
-  return typeof muscleApi(player).color === 'string';
+  return typeof muscleApi(player).muscleColor === 'string';
 }
 
 function hasSelection(player: SinewPlayer): boolean {
-  return Array.isArray(muscleApi(player).selectedMuscles);
+  return Array.isArray(muscleApi(player).plot);
+}
+
+function selectionIds(player: SinewPlayer): string[] {
+  return (muscleApi(player).plot ?? []).map((p) => (p.figure === 0 ? p.name : `${p.figure}:${p.name}`));
+}
+
+function selectionFromIds(ids: readonly string[]): Array<{ figure: number; name: string }> {
+  return ids.map((id) => {
+    const m = /^(\d+):(.+)$/.exec(id);
+    return m ? { figure: Number(m[1]), name: m[2] } : { figure: 0, name: id };
+  });
 }
 
 /** The app's base directory: where `clips/...` of the bundled clips resolve. */
@@ -104,13 +118,12 @@ export function defaultBaseHref(): string {
   return new URL('./', document.baseURI).href;
 }
 
-function colorModesOf(player: SinewPlayer): readonly string[] {
-  const modes = muscleApi(player).colorModes;
-  return Array.isArray(modes) && modes.length > 0 ? modes : DEFAULT_COLOR_MODES;
+function colorModesOf(): readonly string[] {
+  return DEFAULT_COLOR_MODES; // the muscle feature's MUSCLE_COLOR_MODES: off, length, velocity
 }
 
 function parseOptions(player: SinewPlayer, baseHref: string) {
-  return { baseHref, colorModes: colorModesOf(player), viewModes: player.viewModes.map((m) => m.id) };
+  return { baseHref, colorModes: colorModesOf(), viewModes: player.viewModes.map((m) => m.id) };
 }
 
 function fileNameOf(url: string): string {
@@ -269,11 +282,11 @@ export async function applyShareState(player: SinewPlayer, state: ShareState, er
   }
   if (state.loop !== undefined) player.loopRange = [state.loop.from, state.loop.to];
   if (state.color !== undefined) {
-    if (hasColor(player)) muscleApi(player).color = state.color;
+    if (hasColor(player)) muscleApi(player).muscleColor = state.color;
     else problem('color', 'color: this player has no muscle colouring, so the colour mode was not applied');
   }
   if (state.sel !== undefined) {
-    if (hasSelection(player)) muscleApi(player).selectedMuscles = state.sel.slice();
+    if (hasSelection(player)) muscleApi(player).plot = selectionFromIds(state.sel);
     else problem('sel', 'sel: this player cannot select muscles, so the selection was not applied');
   }
   if (state.t !== undefined) {
@@ -312,10 +325,10 @@ export function currentShareState(player: SinewPlayer, withTime: 'always' | 'pau
   else if (orbit) state.cam = { kind: 'orbit', azimuthDeg: orbit.azimuthDeg, elevationDeg: orbit.elevationDeg, distance: orbit.distance, target: [...orbit.target] };
   const range = player.loopRange;
   if (range) state.loop = { from: range[0], to: range[1] };
-  if (hasColor(player)) state.color = muscleApi(player).color;
+  if (hasColor(player)) state.color = muscleApi(player).muscleColor;
   if (hasSelection(player)) {
-    const sel = muscleApi(player).selectedMuscles ?? [];
-    if (sel.length > 0) state.sel = sel.slice();
+    const sel = selectionIds(player);
+    if (sel.length > 0) state.sel = sel;
   }
   return state;
 }
@@ -379,7 +392,7 @@ export interface BindShareOptions {
   onProgress?: (progress: ShareLoadProgress) => void;
 }
 
-const STATE_EVENTS = ['play', 'pause', 'ratechange', 'viewmodechange', 'camerachange', 'looprangechange', 'load', 'colorchange', 'selectionchange'] as const;
+const STATE_EVENTS = ['play', 'pause', 'ratechange', 'viewmodechange', 'camerachange', 'looprangechange', 'load', 'musclecolorchange', 'muscleplotchange'] as const;
 
 /**
  * Keep the address in step with the player: after a change of time (while paused), play/pause,

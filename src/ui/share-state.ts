@@ -54,7 +54,10 @@ export interface ShareState {
   loop?: { from: number; to: number };
   /** Muscle colour mode (one of the app's modes, DEFAULT_COLOR_MODES unless told otherwise). */
   color?: string;
-  /** Selected muscles, by id, in selection order. Empty = none (and is left out of the fragment). */
+  /**
+   * Selected muscles (the player's plotted / highlighted ones), by element id, `k:id` for figure k,
+   * in selection order. Empty = none (and is left out of the fragment).
+   */
   sel?: string[];
   /** Self-contained clips (src/formats/pack.ts), in order. */
   data?: string[];
@@ -112,7 +115,8 @@ const SPEED_DECIMALS = 3;
 const ORBIT_DECIMALS = 3; // 0.001 degree / 0.001 scene unit: invisible on screen
 /** Largest magnitude accepted for any number; keeps formatting free of exponents. */
 const MAX_MAGNITUDE = 1e6;
-const MUSCLE_ID = /^[A-Za-z0-9_.-]{1,64}$/;
+/** A muscle element id, optionally `<figure>:` in front for a figure other than the first. */
+const MUSCLE_ID = /^(\d{1,3}:)?[A-Za-z0-9_.-]{1,64}$/;
 const BASE64URL = /^[A-Za-z0-9_-]+$/;
 const DECIMAL = /^[+-]?(\d+(\.\d*)?|\.\d+)$/;
 
@@ -332,7 +336,7 @@ function parseFragment(fragment: string, colorModes: readonly string[], viewMode
         const names = value === '' ? [] : value.split(',');
         const good: string[] = [];
         for (const name of names) {
-          if (!MUSCLE_ID.test(name)) bad(`"${shorten(name)}" is not a muscle id (letters, digits, _ . -)`);
+          if (!MUSCLE_ID.test(name)) bad(`"${shorten(name)}" is not a muscle id (letters, digits, _ . -, optionally <figure>: in front)`);
           else if (!good.includes(name)) good.push(name);
         }
         if (good.length > 0) state.sel = good;

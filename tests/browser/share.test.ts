@@ -182,12 +182,17 @@ describe('share links', () => {
       p.setCameraPreset('top', { instant: true });
       p.loopRange = [1.5, 6];
     });
-    await expect.poll(() => page.evaluate(() => location.hash), { timeout: 3000 }).toBe('#t=3.2&speed=2&view=markers&cam=top&loop=1.5-6');
+    await expect.poll(() => page.evaluate(() => location.hash), { timeout: 3000 }).toBe('#t=3.2&speed=2&view=markers&cam=top&loop=1.5-6&color=off');
     expect(await page.evaluate(() => [location.search, history.length])).toEqual(['?clip=60_01', entries]);
     // Playing: the address holds no time (it would change every frame), still one history entry.
     await page.evaluate(() => document.querySelector('sinew-player')!.play());
-    await expect.poll(() => page.evaluate(() => location.hash), { timeout: 3000 }).toBe('#speed=2&view=markers&cam=top&loop=1.5-6');
+    await expect.poll(() => page.evaluate(() => location.hash), { timeout: 3000 }).toBe('#speed=2&view=markers&cam=top&loop=1.5-6&color=off');
     expect(await page.evaluate(() => history.length)).toBe(entries);
+    // An arrow key turns the view: the preset gives way to the orbit's numbers.
+    await page.evaluate(() => document.querySelector('sinew-player')!.pause());
+    await page.locator('body').click({ position: { x: 5, y: 5 } });
+    await page.keyboard.press('ArrowLeft');
+    await expect.poll(() => page.evaluate(() => location.hash), { timeout: 3000 }).toMatch(/&cam=orbit:-?[\d.]+,[\d.-]+,[\d.]+,[\d.-]+,[\d.-]+,[\d.-]+&loop=/);
     // The user edits the fragment: it is applied to the player.
     await page.evaluate(() => (location.hash = '#t=0.75&speed=0.25&view=sticks&cam=front'));
     await expect.poll(async () => (await readState(page)).view, { timeout: 3000 }).toBe('sticks');
@@ -210,8 +215,14 @@ describe('share links', () => {
       p.pause();
       p.seek(1.234);
       p.playbackRate = 0.75;
-      p.viewMode = 'markers';
-      p.rotateView(3, -1); // orbit away from any preset: the camera travels as numbers
+      p.viewMode = 'muscles';
+      p.muscleColor = 'velocity';
+      p.plot = [
+        { figure: 0, name: 'biceps_brachii_long_r' },
+        { figure: 0, name: 'triceps_brachii_long_r' },
+      ];
+      p.setCameraPreset('side', { instant: true });
+      p.rotateView(3, -1); // turning leaves the preset: the camera travels as numbers
     });
     await s.page.waitForTimeout(500); // the rotation's transition
     const before = await readState(s.page);
@@ -219,11 +230,19 @@ describe('share links', () => {
     await s.page.click('#share-button');
     await expect.poll(() => s.page.textContent('#share-toast')).toBe('Link copied');
     const link = await s.page.evaluate(() => navigator.clipboard.readText());
-    expect(link.startsWith(`${app.server.url}?clip=02_01#t=1.234&speed=0.75&view=markers&cam=orbit:`)).toBe(true);
+    expect(link.startsWith(`${app.server.url}?clip=02_01#t=1.234&speed=0.75&view=muscles&cam=orbit:`)).toBe(true);
+    expect(link.endsWith('&color=velocity&sel=biceps_brachii_long_r,triceps_brachii_long_r')).toBe(true);
 
     const other = await openLink(link.slice(app.server.url.length));
     const after = await readState(other.page);
-    expect(after).toMatchObject({ figures: ['02_01.amc'], t: 1.234, paused: true, speed: 0.75, view: 'markers', preset: null });
+    expect(after).toMatchObject({ figures: ['02_01.amc'], t: 1.234, paused: true, speed: 0.75, view: 'muscles', preset: null });
+    expect(await other.page.evaluate(() => [document.querySelector('sinew-player')!.muscleColor, document.querySelector('sinew-player')!.plot])).toEqual([
+      'velocity',
+      [
+        { figure: 0, name: 'biceps_brachii_long_r' },
+        { figure: 0, name: 'triceps_brachii_long_r' },
+      ],
+    ]);
     // Orbit numbers travel with 3 decimals.
     expect(after.orbit!.azimuthDeg).toBeCloseTo(before.orbit!.azimuthDeg, 2);
     expect(after.orbit!.elevationDeg).toBeCloseTo(before.orbit!.elevationDeg, 2);
@@ -301,7 +320,7 @@ describe('share links', () => {
     expect(await s.page.evaluate(() => navigator.clipboard.readText())).toBe(link);
     const fragment = link.slice(link.indexOf('#') + 1);
     expect(fragment.length).toBeLessThanOrEqual(32_000);
-    expect(link.startsWith(`${app.server.url}#t=1&speed=1&view=sticks&cam=front&data=`)).toBe(true);
+    expect(link.startsWith(`${app.server.url}#t=1&speed=1&view=sticks&cam=front&color=off&data=`)).toBe(true);
 
     // Open it with every request refused but the page's own document and scripts.
     const offline = await app.browser.newContext({ viewport: { width: 1024, height: 640 } });

@@ -70,6 +70,14 @@ export function CameraFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base
       const stage = this.ensureStage();
       if (!stage) return;
       stage.rig.rotate(azimuthSteps, elevationSteps);
+      // Like a drag, turning the view leaves a fixed preset (follow keeps following), so the
+      // preset no longer claims a view it does not show (share links carry the orbit instead).
+      if (stage.rig.preset !== null && stage.rig.preset !== 'follow') {
+        stage.rig.preset = null;
+        this.removeAttribute('camera');
+        this.removeAttribute('camera-preset');
+      }
+      this.emitChange();
       this.requestRender();
     }
 
