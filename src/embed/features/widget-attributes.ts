@@ -2,7 +2,8 @@
 //
 //   asf, amc            URLs of the skeleton and motion (strings; loading the pair is the loading
 //                       feature's job)
-//   autoplay, controls  booleans (autoplay: play once a clip is loaded; the playback feature reads it)
+//   autoplay, controls  booleans (autoplay: play once a clip is loaded, which the playback feature
+//                       does; added later, it starts a loaded clip that has not been played yet)
 //   start, end          seconds: the part of the clip that plays (and loops, with `loop`); end
 //                       defaults to the clip's end. Built on loopRange (./loop-range.ts), re-applied
 //                       after every load since they describe the element, not one clip.
@@ -41,7 +42,7 @@ function seconds(value: string | null, fallback: number): number {
 export function WidgetAttributesFeature<T extends PlayerConstructor<Needs>>(Base: T) {
   abstract class WidgetAttributes extends Base implements WidgetAttributesApi {
     static override get observedAttributes(): string[] {
-      return [...super.observedAttributes, 'start', 'end', 'time'];
+      return [...super.observedAttributes, 'autoplay', 'start', 'end', 'time'];
     }
 
     get asf(): string {
@@ -101,14 +102,32 @@ export function WidgetAttributesFeature<T extends PlayerConstructor<Needs>>(Base
       this.setAttribute('time', String(s));
     }
 
+    /** Played since the clips were last replaced (autoplay added later only starts an unplayed clip). */
+    private playedSinceLoad = false;
+    private readonly onPlay = (): void => {
+      this.playedSinceLoad = true;
+    };
+
+    override connectedCallback(): void {
+      super.connectedCallback();
+      this.addEventListener('play', this.onPlay);
+    }
+
+    override disconnectedCallback(): void {
+      super.disconnectedCallback();
+      this.removeEventListener('play', this.onPlay);
+    }
+
     override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
       super.attributeChangedCallback(name, old, value);
       if (old === value || this.playerFigures.length === 0) return;
       if (name === 'start' || name === 'end') this.applyRange();
       else if (name === 'time') this.seek(this.time);
+      else if (name === 'autoplay' && value !== null && !this.playedSinceLoad) this.play();
     }
 
     protected override clipsLoaded(replaced: boolean): void {
+      if (replaced) this.playedSinceLoad = false;
       super.clipsLoaded(replaced); // playback seeks to 0 and autoplays; loopRange forgets its range
       if (!replaced) return;
       this.applyRange();
