@@ -8,6 +8,7 @@
 
 import { Vector3 } from 'three';
 import { Stage, FigureView, type Subject } from '../render';
+import type { SinewErrorDetail } from './clip';
 import type { PlayerFigure } from './figures';
 import { playerStyles } from './styles';
 
@@ -108,6 +109,10 @@ export abstract class SinewPlayerBase extends HTMLElement {
 
   /** (Re)load the clip the asf/amc attributes name, if any (the loading feature implements it). */
   protected queueAttributeLoad(): void {}
+
+  /** Show a failed load to the user when the page did not handle the `error` event; the base shows nothing. */
+  // eslint-disable-next-line @typescript-eslint/no-unused-vars
+  protected showLoadError(_detail: SinewErrorDetail): void {}
 
   /** Ask for a frame. Cheap to call many times per event; one frame is drawn. */
   requestRender(): void {

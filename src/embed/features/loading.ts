@@ -129,10 +129,6 @@ export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       this.clipsLoaded(true);
     }
 
-    /** Shows a failed load to the user; the base shows nothing (a feature overrides it). */
-    // eslint-disable-next-line @typescript-eslint/no-unused-vars
-    protected showLoadError(_detail: SinewErrorDetail): void {}
-
     /** `progress` events ({phase: 'load', done, total} bytes) for `sources` files read in parallel. */
     private progressReporter(sources: number): (source: number, loaded: number, total: number) => void {
       const loaded = new Float64Array(sources);
