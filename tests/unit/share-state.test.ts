@@ -181,6 +181,25 @@ const arbState: fc.Arbitrary<ShareState> = fc.record(
   { requiredKeys: [] },
 );
 
+describe('view modes and selections as the player has them', () => {
+  it('accepts the view modes it is told of, and only those', () => {
+    expect(parseShareUrl(`${PAGE}#view=sticks`).state.view).toBe('sticks');
+    const told = parseShareUrl(`${PAGE}#view=muscles-only`, { viewModes: ['markers', 'muscles-only'] });
+    expect(told.errors).toEqual([]);
+    expect(told.state.view).toBe('muscles-only');
+    const refused = parseShareUrl(`${PAGE}#view=sticks`, { viewModes: ['markers', 'muscles-only'] });
+    expect(refused.state.view).toBeUndefined();
+    expect(refused.errors.map((e) => e.message)).toEqual(['view: "sticks" is not a view; expected markers, muscles-only']);
+  });
+
+  it('a selection names muscles of other figures as k:id', () => {
+    const r = parseShareUrl(`${PAGE}#sel=biceps_brachii_long_r,1:triceps_brachii_long_r,x:y`);
+    expect(r.state.sel).toEqual(['biceps_brachii_long_r', '1:triceps_brachii_long_r']);
+    expect(r.errors.map((e) => e.key)).toEqual(['sel']);
+    expect(formatFragment(r.state)).toBe('sel=biceps_brachii_long_r,1:triceps_brachii_long_r');
+  });
+});
+
 describe('round trip', () => {
   it('parse(format(s)) = s (up to the documented rounding) and format(parse(f)) = f', () => {
     fc.assert(
@@ -302,6 +321,17 @@ describe('ShareStateSync', () => {
     sync.dispose();
     p.fire();
     expect(p.calls).toHaveLength(1);
+  });
+
+  it('formatUrl decides the whole address (the app rewrites the query when the clips change)', () => {
+    const p = fakePage('https://h.example/app/?clip=60_01#t=1');
+    const sync = new ShareStateSync(p.history, p.location, {
+      ...p.opts,
+      formatUrl: (href, state) => formatShareUrl(href, [{ kind: 'bundled', name: '02_01', asf: '', amc: '', title: '' }], state),
+    });
+    sync.update({ t: 2 });
+    sync.flush();
+    expect(p.calls.map((c) => c.url)).toEqual(['https://h.example/app/?clip=02_01#t=2']);
   });
 
   it('uses real timers by default', async () => {
