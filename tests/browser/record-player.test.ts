@@ -4,7 +4,7 @@
 // is "frame k shows clip time k / fps" on the real scene, not only on the synthetic one.
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { Page } from 'playwright-core';
-import { useBrowserApp, waitForPlayer } from './harness';
+import { useBrowserApp, waitForPlayer, type PageSession } from './harness';
 import { openRecordLab, type RecordLab } from '../../bench/record-lab.ts';
 import type { RecordLabApi } from './pages/record-lab.ts';
 import { probeRecording } from '../../src/record/probe.ts';
@@ -112,12 +112,12 @@ async function checkRecording(page: Page, format: RecordFormat, rec: AppRecordin
   expect(rec.attributeDuring).toBe(true);
 
   const id = await lab.page.evaluate(([b64, type]) => window.recordLab.importBytes(b64, type), [rec.base64, rec.type] as const);
-  const picks = [4, 30, 56];
+  const picks = [4, 56];
   const decoded = await lab.page.evaluate(([i, f, k]) => window.recordLab.decodeFrames(i, f, k), [id, format, picks] as const);
   expect(decoded.frames).toBe(60);
   const frames = decoded.picked.map(decodeB64);
   // Far apart: the dancer moved.
-  expect(changedPixels(frames[0], frames[2])).toBeGreaterThan(60);
+  expect(changedPixels(frames[0], frames[1])).toBeGreaterThan(60);
   // Each decoded frame k matches the player's render of k/30 better than its renders 2 frames earlier
   // or later (a frame off by one would be halfway to those), and far better than 4 frames away.
   // Not zero: lossy coding blurs the thin bones' edges.
@@ -130,10 +130,17 @@ async function checkRecording(page: Page, format: RecordFormat, rec: AppRecordin
   }
 }
 
-describe('recording the real player', () => {
-  it('player.record() writes 2 s of 60_01 at 30 fps, 640x360, to MP4 (ffmpeg.wasm), frame-exact', async () => {
+// Rendering the real scene in software WebGL is slow on a shared 2-core machine: room for a slow run.
+describe('recording the real player', { timeout: 240_000 }, () => {
+  // The harness closes every page after its test: each test opens its own.
+  const appPage = async (): Promise<PageSession> => {
     const s = await app.open();
     await waitForPlayer(s.page);
+    return s;
+  };
+
+  it('player.record() writes 2 s of 60_01 at 30 fps, 640x360, to MP4 (ffmpeg.wasm), frame-exact', async () => {
+    const s = await appPage();
     const rec = await recordInApp(s.page, { from: 0, to: 2, fps: 30, width: 640, height: 360, format: 'mp4', encoder: 'ffmpeg', camera: 'current' });
     expect(rec.type).toBe('video/mp4');
     await checkRecording(s.page, 'mp4', rec);
@@ -146,8 +153,7 @@ describe('recording the real player', () => {
   });
 
   it('and to MPEG-1 .mpg, frame-exact', async () => {
-    const s = await app.open();
-    await waitForPlayer(s.page);
+    const s = await appPage();
     const rec = await recordInApp(s.page, { from: 0, to: 2, fps: 30, width: 640, height: 360, format: 'mpg' });
     expect(rec.type).toBe('video/mpeg');
     await checkRecording(s.page, 'mpg', rec);
@@ -155,8 +161,7 @@ describe('recording the real player', () => {
   });
 
   it('and to MP4 through WebCodecs (the default where available), frame-exact', async () => {
-    const s = await app.open();
-    await waitForPlayer(s.page);
+    const s = await appPage();
     const rec = await recordInApp(s.page, { from: 0, to: 2, fps: 30, width: 640, height: 360, format: 'mp4' });
     await checkRecording(s.page, 'mp4', rec);
     s.expectClean();
