@@ -46,6 +46,8 @@ export default defineConfig({
     rollupOptions: {
       input: {
         main: resolve(import.meta.dirname, 'index.html'),
+        // The iframe page: full-size compact player, share-link parameters, postMessage (src/embed/embed-page.ts).
+        embed: resolve(import.meta.dirname, 'embed.html'),
         // The teaching example; it imports ../sinew-player.js like any page would (vite-ignore).
         examples: resolve(import.meta.dirname, 'examples/index.html'),
         // The ES module pages import (a small facade over the chunks it shares with the app). Every

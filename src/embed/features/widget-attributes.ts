@@ -104,18 +104,18 @@ export function WidgetAttributesFeature<T extends PlayerConstructor<Needs>>(Base
 
     /** Played since the clips were last replaced (autoplay added later only starts an unplayed clip). */
     private playedSinceLoad = false;
-    private readonly onPlay = (): void => {
+    private readonly markPlayed = (): void => {
       this.playedSinceLoad = true;
     };
 
     override connectedCallback(): void {
       super.connectedCallback();
-      this.addEventListener('play', this.onPlay);
+      this.addEventListener('play', this.markPlayed);
     }
 
     override disconnectedCallback(): void {
       super.disconnectedCallback();
-      this.removeEventListener('play', this.onPlay);
+      this.removeEventListener('play', this.markPlayed);
     }
 
     override attributeChangedCallback(name: string, old: string | null, value: string | null): void {

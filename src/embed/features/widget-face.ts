@@ -85,7 +85,7 @@ export function WidgetFaceFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       // canvas.toBlob on the WebGL canvas itself would see an empty buffer once the frame was shown.
       const shot = this.capturePixels();
       if (!shot) throw new Error('toBlob: the player is not in the document or has no size');
-      const image = new ImageData(new Uint8ClampedArray(shot.data.buffer, shot.data.byteOffset, shot.data.byteLength), shot.width, shot.height);
+      const image = new ImageData(new Uint8ClampedArray(shot.data.buffer as ArrayBuffer, shot.data.byteOffset, shot.data.byteLength), shot.width, shot.height);
       if (typeof OffscreenCanvas !== 'undefined') {
         const canvas = new OffscreenCanvas(shot.width, shot.height);
         canvas.getContext('2d')!.putImageData(image, 0, 0);

@@ -104,14 +104,14 @@ export function LazyFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       }
       nearZone.watch(this, (entry) => this.setNear(entry.isIntersecting));
       viewport.watch(this, (entry) => this.setOnScreen(entry.isIntersecting));
-      this.addEventListener('play', this.onPlay);
+      this.addEventListener('play', this.clearAutoPause);
     }
 
     override disconnectedCallback(): void {
       super.disconnectedCallback();
       nearZone.unwatch(this);
       viewport.unwatch(this);
-      this.removeEventListener('play', this.onPlay);
+      this.removeEventListener('play', this.clearAutoPause);
       clearTimeout(this.releaseTimer);
       this.near = null;
       this.onScreen = null;
@@ -167,7 +167,7 @@ export function LazyFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       }
     }
 
-    private readonly onPlay = (): void => {
+    private readonly clearAutoPause = (): void => {
       this.autoPaused = false;
     };
 

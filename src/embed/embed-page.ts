@@ -1,0 +1,124 @@
+// embed.html: one full-size compact <sinew-player> for pages that can only paste an iframe.
+//
+//   <iframe src="https://host/sinew/embed.html?clip=02_01#view=skeleton&cam=side" width="640" height="360"
+//           allow="fullscreen" title="Walk cycle"></iframe>
+//
+// The address takes exactly the parameters of a share link (docs/share-links.md: ?asf=&amc= or
+// ?clip=, and the #fragment state), applied by the app's own code (src/ui/share-apply.ts). Without a
+// clip it shows the default bundled clip; a link whose clips all fail says why instead. Editing the
+// fragment (iframe.src = '...#t=2') applies it without a reload. One parameter of its own:
+// `parent=<origin>` (below).
+//
+// postMessage protocol (docs/embed.md). Commands from the parent, plain objects:
+//   {type: 'sinew:play'}  {type: 'sinew:pause'}  {type: 'sinew:seek', time: <seconds>}
+//   {type: 'sinew:state'} (asks for a 'sinew:time' message now)
+// Messages to the parent:
+//   {type: 'sinew:load', duration, frameCount, figures: [{name, asfFile, amcFile, frameCount, frameRate, duration}]}
+//   {type: 'sinew:time', time, paused, duration}  on play, pause, seek, a command, and at most every
+//                                                 TIME_INTERVAL_MS while playing
+//   {type: 'sinew:error', error: {type, code, message, file, line}}
+// Commands are accepted only from the embedding window (event.source === window.parent) and, with
+// `?parent=<origin>`, only from that origin; messages then go only to that origin (else to '*':
+// they carry nothing but the playback state). A command is data: it is validated, never evaluated.
+
+import './sinew-player';
+import type { SinewPlayer } from './sinew-player';
+import type { FigureInfo, SinewErrorDetail } from './sinew-player';
+import { applyShareUrl, bindShareState, type ShareApplyError } from '../ui/share-apply';
+import { BUNDLED_CLIPS, DEFAULT_CLIP } from '../ui/share-clips';
+import { parseShareUrl } from '../ui/share-state';
+
+/** Most often the parent hears the time while playing (4 per second is plenty for a label). */
+export const TIME_INTERVAL_MS = 250;
+
+export type EmbedCommand = { type: 'sinew:play' } | { type: 'sinew:pause' } | { type: 'sinew:seek'; time: number } | { type: 'sinew:state' };
+
+/** A command from untrusted data, or null. Only these shapes pass; nothing else is looked at. */
+export function parseEmbedCommand(data: unknown): EmbedCommand | null {
+  if (!data || typeof data !== 'object') return null;
+  const type = (data as { type?: unknown }).type;
+  if (type === 'sinew:play' || type === 'sinew:pause' || type === 'sinew:state') return { type };
+  if (type === 'sinew:seek') {
+    const time = (data as { time?: unknown }).time;
+    return typeof time === 'number' && Number.isFinite(time) && time >= 0 ? { type, time } : null;
+  }
+  return null;
+}
+
+/** `?parent=` as an origin ('https://host[:port]'), or null when absent or not an http(s) origin. */
+export function parentOrigin(href: string): string | null {
+  const raw = new URL(href).searchParams.get('parent');
+  if (!raw) return null;
+  try {
+    const url = new URL(raw);
+    return url.protocol === 'http:' || url.protocol === 'https:' ? url.origin : null;
+  } catch {
+    return null;
+  }
+}
+
+function figureSummary(f: FigureInfo) {
+  return { name: f.name, asfFile: f.asfFile, amcFile: f.amcFile, frameCount: f.frameCount, frameRate: f.frameRate, duration: f.duration };
+}
+
+function start(): void {
+  const player = document.querySelector<SinewPlayer>('sinew-player');
+  const problems = document.getElementById('problems');
+  if (!player || !problems) throw new Error('embed.html needs a <sinew-player> and #problems');
+  const allowed = parentOrigin(location.href);
+  const parent = window.parent !== window ? window.parent : null;
+
+  const post = (message: object): void => {
+    parent?.postMessage(message, allowed ?? '*');
+  };
+  const postTime = (): void => post({ type: 'sinew:time', time: player.currentTime, paused: player.paused, duration: player.duration });
+  const postError = (e: Pick<ShareApplyError, 'type' | 'code' | 'message' | 'file' | 'line'>): void =>
+    post({ type: 'sinew:error', error: { type: e.type, code: e.code, message: e.message, file: e.file, line: e.line } });
+
+  player.addEventListener('load', () => {
+    post({ type: 'sinew:load', duration: player.duration, frameCount: player.frameCount, figures: player.figures.map(figureSummary) });
+    postTime();
+  });
+  // The player shows its own load errors over the view (it is alone on this page); the parent hears them too.
+  player.addEventListener('error', (e) => postError((e as unknown as CustomEvent<SinewErrorDetail>).detail));
+  player.addEventListener('play', postTime);
+  player.addEventListener('pause', postTime);
+  let lastTimePost = 0;
+  player.addEventListener('timeupdate', () => {
+    const now = performance.now();
+    if (player.paused || now - lastTimePost >= TIME_INTERVAL_MS) {
+      lastTimePost = now;
+      postTime();
+    }
+  });
+
+  window.addEventListener('message', (event: MessageEvent) => {
+    if (!parent || event.source !== parent) return;
+    if (allowed && event.origin !== allowed) return;
+    const command = parseEmbedCommand(event.data);
+    if (!command) return;
+    if (command.type === 'sinew:play') player.play();
+    else if (command.type === 'sinew:pause') player.pause();
+    else if (command.type === 'sinew:seek') player.seek(command.time);
+    postTime(); // the answer to every command, also when nothing changed
+  });
+
+  /** Problems the player did not show itself (a bad link, a failed download): text over the view. */
+  const showProblems = (errors: ShareApplyError[]): void => {
+    const own = errors.filter((e) => !e.reported);
+    for (const e of own) postError(e);
+    problems.replaceChildren(...own.map((e) => Object.assign(document.createElement('p'), { textContent: e.message })));
+    problems.hidden = own.length === 0;
+  };
+
+  // The default clip only for a bare embed.html: a link whose clip fails says so instead of showing another.
+  const namesClips = parseShareUrl(location.href).sources.length > 0;
+  const fallback = namesClips ? null : [{ asf: BUNDLED_CLIPS[DEFAULT_CLIP].asf, amc: BUNDLED_CLIPS[DEFAULT_CLIP].amc }];
+  void applyShareUrl(player, location.href, { fallback }).then((result) => {
+    showProblems(result.errors);
+    // A fragment edited from outside (iframe.src = '...#t=2') is applied without a reload.
+    bindShareState(player, history, location, { onHashApplied: (r) => showProblems(r.errors) });
+  });
+}
+
+start();

@@ -1,0 +1,142 @@
+// embed.html inside an iframe of another page: share-link parameters, the postMessage protocol
+// (commands in, sinew:load / sinew:time / sinew:error out), commands that are not commands ignored,
+// and `parent=<origin>` locking both directions to one origin.
+
+import { describe, expect, it } from 'vitest';
+import { useBrowserApp, type PageSession } from './harness';
+
+const app = useBrowserApp();
+
+interface EmbedMessage {
+  type: string;
+  time?: number;
+  paused?: boolean;
+  duration?: number;
+  frameCount?: number;
+  figures?: Array<{ amcFile: string; frameCount: number }>;
+  error?: { type: string; code: string; message: string; file: string; line: number };
+}
+
+/** A parent page with one iframe on `src`, recording every message the iframe sends it. */
+function parentPage(src: string): string {
+  return `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>embed parent</title></head><body>
+<iframe id="frame" src="${src}" width="480" height="320" title="player"></iframe>
+<script>
+  window.__messages = [];
+  window.addEventListener('message', (e) => {
+    if (e.source === document.getElementById('frame').contentWindow) window.__messages.push(e.data);
+  });
+  window.send = (m) => document.getElementById('frame').contentWindow.postMessage(m, '*');
+</script></body></html>`;
+}
+
+async function openParent(src: string): Promise<PageSession> {
+  return app.open('embed-parent.html', { pages: { 'embed-parent.html': parentPage(src) } });
+}
+
+function messages(s: PageSession): Promise<EmbedMessage[]> {
+  return s.page.evaluate(() => (window as unknown as { __messages: EmbedMessage[] }).__messages);
+}
+
+async function send(s: PageSession, message: unknown): Promise<void> {
+  await s.page.evaluate((m) => (window as unknown as { send: (m: unknown) => void }).send(m), message);
+}
+
+/** Wait for a message (after the first `skip` ones) that satisfies `test`; returns it. */
+async function waitMessage(s: PageSession, skip: number, test: (m: EmbedMessage) => boolean, timeout = 20_000): Promise<EmbedMessage> {
+  const start = Date.now();
+  for (;;) {
+    const found = (await messages(s)).slice(skip).find(test);
+    if (found) return found;
+    if (Date.now() - start > timeout) throw new Error(`no such message within ${timeout} ms; got ${JSON.stringify((await messages(s)).slice(skip).slice(-5))}`);
+    await s.page.waitForTimeout(50);
+  }
+}
+
+describe('embed.html in an iframe', () => {
+  it('opens the clip and state of its address and answers play, pause and seek', async () => {
+    const s = await openParent('embed.html?clip=02_01#t=0.5&view=sticks');
+    const load = await waitMessage(s, 0, (m) => m.type === 'sinew:load');
+    expect(load.figures!.map((f) => f.amcFile)).toEqual(['02_01.amc']);
+    expect(load.duration).toBeCloseTo((load.frameCount! - 1) / 120, 9);
+    // The fragment's time: paused there.
+    await waitMessage(s, 0, (m) => m.type === 'sinew:time' && m.paused === true && m.time === 0.5);
+    const frame = s.page.frameLocator('#frame');
+    expect(await frame.locator('sinew-player').evaluate((p: HTMLElementTagNameMap['sinew-player']) => p.viewMode)).toBe('sticks');
+
+    let n = (await messages(s)).length;
+    await send(s, { type: 'sinew:seek', time: 1.25 });
+    const seeked = await waitMessage(s, n, (m) => m.type === 'sinew:time');
+    expect(seeked).toMatchObject({ type: 'sinew:time', time: 1.25, paused: true });
+    expect(seeked.duration).toBe(load.duration);
+
+    n = (await messages(s)).length;
+    await send(s, { type: 'sinew:play' });
+    await waitMessage(s, n, (m) => m.type === 'sinew:time' && m.paused === false);
+    await s.page.waitForTimeout(1000);
+    const playing = (await messages(s)).slice(n).filter((m) => m.type === 'sinew:time' && m.paused === false);
+    // Time reports while playing come at most every 250 ms (plus the answer to the command).
+    expect(playing.length).toBeGreaterThanOrEqual(3);
+    expect(playing.length).toBeLessThanOrEqual(7);
+    const times = playing.map((m) => m.time!);
+    expect(times[times.length - 1]!).toBeGreaterThan(times[0]!);
+
+    n = (await messages(s)).length;
+    await send(s, { type: 'sinew:pause' });
+    const paused = await waitMessage(s, n, (m) => m.type === 'sinew:time' && m.paused === true);
+    await s.page.waitForTimeout(300);
+    expect(await frame.locator('sinew-player').evaluate((p: HTMLElementTagNameMap['sinew-player']) => p.currentTime)).toBe(paused.time);
+    s.expectClean();
+  });
+
+  it('ignores anything that is not a well-formed command', async () => {
+    const s = await openParent('embed.html?clip=09_01#t=0.25');
+    await waitMessage(s, 0, (m) => m.type === 'sinew:time' && m.time === 0.25 && m.paused === true);
+    const n = (await messages(s)).length;
+    for (const bad of [
+      { type: 'sinew:seek', time: '1; alert(1)' },
+      { type: 'sinew:seek', time: -3 },
+      { type: 'sinew:seek' },
+      { type: 'sinew:eval', code: 'document.title = "x"' },
+      'sinew:play',
+      null,
+      [1, 2],
+    ]) {
+      await send(s, bad);
+    }
+    await s.page.waitForTimeout(500);
+    expect((await messages(s)).slice(n)).toEqual([]);
+    const frame = s.page.frameLocator('#frame');
+    const state = await frame.locator('sinew-player').evaluate((p: HTMLElementTagNameMap['sinew-player']) => ({ t: p.currentTime, paused: p.paused, title: document.title }));
+    expect(state).toEqual({ t: 0.25, paused: true, title: 'Sinew player' });
+    // A well-formed one still works, and the asking command answers with the state.
+    await send(s, { type: 'sinew:state' });
+    expect(await waitMessage(s, n, (m) => m.type === 'sinew:time')).toMatchObject({ time: 0.25, paused: true });
+    s.expectClean();
+  });
+
+  it('reports a clip that cannot be loaded to the parent and over the view', async () => {
+    const s = await openParent('embed.html?asf=clips/02/02.asf&amc=clips/02/no-such-motion.amc');
+    const error = await waitMessage(s, 0, (m) => m.type === 'sinew:error');
+    // vite preview answers a missing file with its index.html (a 200 web page), which the loader
+    // recognises as not being the motion file.
+    expect(error.error).toMatchObject({ type: 'fetch', code: 'html', file: 'no-such-motion.amc' });
+    const frame = s.page.frameLocator('#frame');
+    await expect.poll(() => frame.locator('#problems').textContent()).toContain('no-such-motion.amc');
+    // Nothing else was loaded in its place.
+    expect(await frame.locator('sinew-player').evaluate((p: HTMLElementTagNameMap['sinew-player']) => p.figures.length)).toBe(0);
+    s.expectNoForeignRequests();
+  });
+
+  it('with parent=<origin>, talks to that origin only', async () => {
+    const s = await openParent('embed.html?clip=02_01&parent=https://elsewhere.example#t=0.5');
+    const frame = s.page.frameLocator('#frame');
+    await expect.poll(() => frame.locator('sinew-player').evaluate((p: HTMLElementTagNameMap['sinew-player']) => p.currentTime === 0.5 && p.paused), { timeout: 20_000 }).toBe(true);
+    await send(s, { type: 'sinew:seek', time: 1 });
+    await s.page.waitForTimeout(500);
+    expect(await frame.locator('sinew-player').evaluate((p: HTMLElementTagNameMap['sinew-player']) => p.currentTime)).toBe(0.5);
+    // Its messages went to https://elsewhere.example, so this page heard none of them.
+    expect(await messages(s)).toEqual([]);
+    s.expectNoForeignRequests();
+  });
+});
