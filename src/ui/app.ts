@@ -55,7 +55,10 @@ export class App {
 
   start(initial: ClipInput[] | null = sampleInputs({ id: DEFAULT_CLIP, title: '', clips: [DEFAULT_CLIP] })): void {
     this.player.addEventListener('load', (e) => this.onLoad((e as CustomEvent<LoadEventDetail>).detail));
-    this.player.addEventListener('error', (e) => this.showError((e as unknown as CustomEvent<SinewErrorDetail>).detail));
+    this.player.addEventListener('error', (e) => {
+      e.preventDefault(); // the app shows it in its error panel, not the element's own message
+      this.showError((e as unknown as CustomEvent<SinewErrorDetail>).detail);
+    });
     // E.g. a non-CMU skeleton shown as sticks instead of anatomical bones.
     this.player.addEventListener('notice', (e) => this.showNotice((e as CustomEvent<PlayerNoticeDetail>).detail.message));
     this.bonePanel = new BonePanel(this.player, document.querySelector<HTMLElement>('aside.side')!);
