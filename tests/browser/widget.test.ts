@@ -19,6 +19,7 @@ const COUNT_EVENTS = `
       const c = (window.__events[t.id] ??= {});
       c[type] = (c[type] ?? 0) + 1;
       if (type === 'error') window.__errors.push({ id: t.id, detail: e.detail });
+      if (type === 'load') (window.__loadTimes ??= {})[t.id] = t.currentTime;
     }, true);
   }
 `;
@@ -156,4 +157,182 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
     expect(shot.differing).toBeLessThan(400 * 300 * 0.01);
     s.expectClean();
   });
+
+  it("takes issue 6's attributes: view, camera and speed reflect; start/end bound playback; time is where it starts", async () => {
+    const s = await openWidgetPage(
+      `<sinew-player id="a" ${WALK} view="sticks" camera="front" speed="2" start="1" end="1.6" time="1.2" loop autoplay></sinew-player>` +
+        `<sinew-player id="b" ${RUN} start="0.5" end="0.8" autoplay></sinew-player>`,
+    );
+    await waitLoaded(s, 'a');
+    const firstShown = await s.page.evaluate(() => (window as unknown as { __loadTimes: Record<string, number> }).__loadTimes.a!);
+    expect(firstShown).toBeGreaterThanOrEqual(1.2);
+    expect(firstShown).toBeLessThan(1.3);
+    // Sample the looping range for a while: never outside [1, 1.6], and it wraps.
+    const seen = await s.page.evaluate(async () => {
+      const p = document.getElementById('a') as HTMLElementTagNameMap['sinew-player'];
+      let min = Infinity;
+      let max = -Infinity;
+      const end = performance.now() + 1500;
+      while (performance.now() < end) {
+        await new Promise((r) => requestAnimationFrame(r));
+        min = Math.min(min, p.currentTime);
+        max = Math.max(max, p.currentTime);
+      }
+      return { min, max, paused: p.paused, view: p.viewMode, preset: p.cameraPreset, rate: p.playbackRate, range: p.loopRange };
+    });
+    expect(seen.min).toBeGreaterThanOrEqual(1);
+    expect(seen.max).toBeLessThanOrEqual(1.6);
+    expect(seen.max - seen.min).toBeGreaterThan(0.45); // at 2x for 1.5 s it went round
+    expect(seen).toMatchObject({ paused: false, view: 'sticks', preset: 'front', rate: 2, range: [1, 1.6] });
+
+    // Without loop, the range end is the end: paused there, `ended` fired.
+    await s.page.waitForFunction(() => (document.getElementById('b') as HTMLElementTagNameMap['sinew-player']).paused, null, { timeout: 10_000 });
+    expect(await s.page.evaluate(() => (document.getElementById('b') as HTMLElementTagNameMap['sinew-player']).currentTime)).toBe(0.8);
+    expect((await events(s, 'b')).ended).toBe(1);
+
+    const reflected = await s.page.evaluate(() => {
+      const p = document.getElementById('a') as HTMLElementTagNameMap['sinew-player'];
+      p.view = 'markers';
+      const viewAttr = p.getAttribute('view');
+      p.setAttribute('view-mode', 'sticks'); // the older name still works
+      const fromAlias = p.view;
+      p.speed = 0.25;
+      const speedAttr = p.getAttribute('speed');
+      p.setAttribute('speed', '9'); // clamped, and the attribute says what is used
+      const clamped = [p.playbackRate, p.getAttribute('speed')];
+      p.camera = 'side';
+      const camera = [p.getAttribute('camera'), p.cameraPreset];
+      p.setAttribute('camera', 'orbit:30,10,4,0.5,0.9,0');
+      p.end = Infinity;
+      p.start = 0;
+      return { viewAttr, fromAlias, speedAttr, clamped, camera, endAttr: p.hasAttribute('end'), range: p.loopRange, loading: p.loading, alt: p.alt };
+    });
+    expect(reflected).toEqual({
+      viewAttr: 'markers',
+      fromAlias: 'sticks',
+      speedAttr: '0.25',
+      clamped: [4, '4'],
+      camera: ['side', 'side'],
+      endAttr: false,
+      range: null, // start 0 and no end: the whole clip
+      loading: 'eager',
+      alt: '',
+    });
+    await expect
+      .poll(() => s.page.evaluate(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).cameraOrbit), { timeout: 5000 })
+      .toMatchObject({ azimuthDeg: expect.closeTo(30, 1), elevationDeg: expect.closeTo(10, 1), distance: expect.closeTo(4, 2) });
+    s.expectClean();
+  });
+
+  it('shows a failed load as text over its view, unless the page handles the error event', async () => {
+    const s = await openWidgetPage(
+      `<sinew-player id="own" asf="clips/02/02.asf" amc="clips/02/02.asf"></sinew-player>` +
+        `<sinew-player id="handled" asf="clips/02/02.asf" amc="clips/02/02.asf"></sinew-player>` +
+        `<script>document.getElementById('handled').addEventListener('error', (e) => e.preventDefault());</script>`,
+    );
+    await s.page.waitForFunction(() => (window as unknown as { __errors: unknown[] }).__errors.length === 2);
+    const errors = await s.page.evaluate(() => (window as unknown as { __errors: Array<{ id: string; detail: Record<string, unknown> }> }).__errors);
+    for (const e of errors) {
+      // An ASF given as the motion: the AMC parser names the file and the line it choked on.
+      expect(e.detail).toMatchObject({ type: 'parse', file: '02.asf' });
+      expect(e.detail.line).toBeGreaterThan(0);
+    }
+    const shown = await s.page.evaluate(() =>
+      ['own', 'handled'].map((id) => {
+        const p = document.getElementById(id) as HTMLElementTagNameMap['sinew-player'];
+        const box = p.shadowRoot!.querySelector('.error');
+        return { message: p.errorMessage, elements: box ? box.children.length : -1 };
+      }),
+    );
+    expect(shown[0]!.message).toContain('02.asf');
+    expect(shown[0]!.message).toBe(errors.find((e) => e.id === 'own')!.detail.message);
+    expect(shown[0]!.elements).toBe(0); // plain text, no markup
+    expect(shown[1]!.message).toBe('');
+    // A good load clears the message.
+    await s.page.evaluate(() => (document.getElementById('own') as HTMLElementTagNameMap['sinew-player']).load({ asf: 'clips/02/02.asf', amc: 'clips/02/02_01.amc' }));
+    expect(await s.page.evaluate(() => (document.getElementById('own') as HTMLElementTagNameMap['sinew-player']).errorMessage)).toBe('');
+    // The parse errors are the point of this test; nothing else went wrong.
+    expect(s.consoleErrors).toEqual([]);
+    s.expectNoForeignRequests();
+  });
+
+  it('is focusable and named by alt; Space plays and pauses, arrows turn the view, a touch drag orbits', async () => {
+    const s = await openWidgetPage(`<sinew-player id="a" ${WALK} alt="Walking, for the keyboard test"></sinew-player>`);
+    await waitLoaded(s, 'a');
+    // Chromium's own accessibility tree (the element's role and name come from ElementInternals).
+    const cdp = await s.context.newCDPSession(s.page);
+    const { nodes } = (await cdp.send('Accessibility.getFullAXTree')) as { nodes: Array<{ role?: { value: string }; name?: { value: string } }> };
+    expect(nodes.filter((n) => n.role?.value === 'application' && n.name?.value === 'Walking, for the keyboard test')).toHaveLength(1);
+    await s.page.keyboard.press('Tab');
+    expect(await s.page.evaluate(() => document.activeElement?.id)).toBe('a');
+    await s.page.keyboard.press('Space');
+    expect(await s.page.evaluate(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).paused)).toBe(false);
+    await s.page.keyboard.press('Space');
+    expect(await s.page.evaluate(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).paused)).toBe(true);
+    const azimuth = () => s.page.evaluate(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).cameraOrbit!.azimuthDeg);
+    await s.page.waitForTimeout(800); // the opening camera move has settled
+    const before = await azimuth();
+    await s.page.keyboard.press('ArrowRight');
+    await s.page.waitForTimeout(600);
+    const turned = await azimuth();
+    expect(Math.abs(((turned - before + 540) % 360) - 180)).toBeCloseTo(15, 0);
+
+    // One finger dragged across the view orbits the camera (touch input through the DevTools protocol).
+    await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: true, maxTouchPoints: 1 });
+    const box = (await s.page.locator('#a').boundingBox())!;
+    const y = box.y + box.height / 2;
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x: box.x + 100, y }] });
+    for (let k = 1; k <= 10; k++) {
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: box.x + 100 + k * 18, y }] });
+    }
+    await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+    await s.page.waitForTimeout(800);
+    const dragged = await azimuth();
+    expect(Math.abs(((dragged - turned + 540) % 360) - 180)).toBeGreaterThan(10);
+    s.expectClean();
+  });
+
+  it('fetches ffmpeg.wasm only once a recording needs it', async () => {
+    const s = await openWidgetPage(`<sinew-player id="a" ${RUN} autoplay loop></sinew-player>`, 'sinew-player { width: 320px; height: 240px; }');
+    await waitLoaded(s, 'a');
+    await s.page.waitForTimeout(500);
+    const ffmpeg = () => s.requests.filter((u) => /ffmpeg/.test(u));
+    expect(ffmpeg()).toEqual([]);
+    // PNG and MP4 (WebCodecs in Chromium) need no ffmpeg.
+    const png = await s.page.evaluate(async () => (await (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).record({ format: 'png', width: 64, height: 48 })).type);
+    expect(png).toBe('image/png');
+    expect(ffmpeg()).toEqual([]);
+    const gif = await s.page.evaluate(async () => {
+      const p = document.getElementById('a') as HTMLElementTagNameMap['sinew-player'];
+      const blob = await p.record({ format: 'gif', from: 0, to: 0.2, fps: 24, width: 64, height: 48 });
+      return { type: blob.type, size: blob.size, head: new TextDecoder().decode(await blob.slice(0, 6).arrayBuffer()) };
+    });
+    expect(gif.type).toBe('image/gif');
+    expect(gif.head).toBe('GIF89a');
+    expect(ffmpeg().some((u) => /ffmpeg-core-[\w-]+\.wasm$/.test(u))).toBe(true);
+    expect((await events(s, 'a')).progress).toBeGreaterThan(2); // load bytes, then recorded frames
+    s.expectClean();
+  });
+
+  it('gives its WebGL context back when far away, and comes back with the same view', async () => {
+    const s = await openWidgetPage(`<sinew-player id="a" ${WALK} autoplay loop camera="orbit:40,12,4,0,0.9,0"></sinew-player><div style="height: 4000px"></div>`);
+    await waitLoaded(s, 'a');
+    await s.page.waitForFunction(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).rendererActive);
+    await s.page.waitForTimeout(900); // the camera move to the orbit has finished
+    const orbit = await s.page.evaluate(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).cameraOrbit);
+    await s.page.evaluate(() => window.scrollTo(0, 3000));
+    await s.page.waitForFunction(() => !(document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).rendererActive, null, { timeout: 10_000 });
+    expect(await s.page.evaluate(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).paused)).toBe(true);
+    await s.page.evaluate(() => window.scrollTo(0, 0));
+    await s.page.waitForFunction(() => {
+      const p = document.getElementById('a') as HTMLElementTagNameMap['sinew-player'];
+      return p.rendererActive && !p.paused && p.figures.length === 1;
+    });
+    const back = await s.page.evaluate(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).cameraOrbit);
+    expect(back!.azimuthDeg).toBeCloseTo(orbit!.azimuthDeg, 3);
+    expect(back!.elevationDeg).toBeCloseTo(orbit!.elevationDeg, 3);
+    expect(back!.distance).toBeCloseTo(orbit!.distance, 3);
+    s.expectClean();
+  });
 });
+
