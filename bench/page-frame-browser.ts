@@ -1,0 +1,91 @@
+// Browser side of bench/page-frame.ts: runs in Chromium on a blank page of the Vite dev server. A real
+// <sinew-player> (960x540 CSS px, pixel ratio 1) plays the salsa couple (60_01 + 61_01, two
+// skeletons); for each view mode it steps through the clip one capture frame (1/120 s) at a time and
+// times, per frame:
+//   update         FK of both figures + FigureView.setPose (bone nodes, every layer's update(): the
+//                  anatomy pose with the spine blend in 'skeleton') + the scene's world matrices
+//   update+render  the same plus stage.render() and a 1-pixel readPixels: the only way to wait for the
+//                  GPU process (gl.finish() returns before SwiftShader has drawn: measured 17 ms with
+//                  finish() against 2.3 s with readPixels for the same frames), so the (software)
+//                  rasterisation is in the figure rather than queued behind it
+// The medians over rounds are returned in ms/frame.
+import '../src/embed/sinew-player';
+import type { SinewPlayer } from '../src/embed/sinew-player';
+import type { Stage } from '../src/render';
+
+/** What the bench reaches inside the element (protected members, read for measurement only). */
+interface PlayerInside {
+  poseAt(seconds: number): void;
+  stage: Stage | null;
+  playerFigures: Array<{ view: { ready: boolean } | null }>;
+}
+
+const median = (xs: number[]): number => [...xs].sort((a, b) => a - b)[xs.length >> 1]!;
+const nextFrame = (): Promise<void> => new Promise((r) => requestAnimationFrame(() => r()));
+
+export interface PageFrameResult {
+  [mode: string]: { update: number; render: number; frames: number };
+}
+
+export async function benchPageFrame(modes: readonly string[] = ['sticks', 'skeleton']): Promise<PageFrameResult> {
+  const player = document.createElement('sinew-player') as SinewPlayer;
+  player.style.width = '960px';
+  player.style.height = '540px';
+  player.setAttribute('camera', 'front');
+  document.body.style.margin = '0';
+  document.body.append(player);
+  await player.load([
+    { asf: '/clips/60/60.asf', amc: '/clips/60/60_01.amc' },
+    { asf: '/clips/61/61.asf', amc: '/clips/61/61_01.amc' },
+  ]);
+  player.pause();
+  const inside = player as unknown as PlayerInside;
+  const out: PageFrameResult = {};
+  for (const mode of modes) {
+    player.viewMode = mode;
+    // Layers are built lazily and asynchronously (the bone asset): wait until every figure has them.
+    const t0 = performance.now();
+    while (!inside.playerFigures.every((f) => f.view?.ready)) {
+      if (performance.now() - t0 > 60_000) throw new Error(`view mode '${mode}': layers not ready after 60 s`);
+      await new Promise((r) => setTimeout(r, 50));
+    }
+    // Let the camera preset transition finish so the player's own loop is idle while we measure.
+    for (let i = 0; i < 90; i++) await nextFrame();
+    const stage = inside.stage;
+    if (!stage) throw new Error('the player has no stage (no WebGL?)');
+    const gl = stage.renderer.getContext();
+    const pixel = new Uint8Array(4);
+    const duration = player.duration;
+    let t = 0;
+    const step = (): void => {
+      t += 1 / 120;
+      if (t > duration) t = 0;
+      inside.poseAt(t);
+      stage.scene.updateMatrixWorld();
+    };
+    // update only: 5 rounds of 480 frames (4 s of motion each)
+    for (let i = 0; i < 240; i++) step();
+    const update: number[] = [];
+    for (let r = 0; r < 5; r++) {
+      const s = performance.now();
+      for (let i = 0; i < 480; i++) step();
+      update.push((performance.now() - s) / 480);
+    }
+    // update + render: software rasterisation is slow, fewer frames per round
+    const drawn = (): void => {
+      step();
+      stage.render();
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+    };
+    for (let i = 0; i < 3; i++) drawn();
+    const render: number[] = [];
+    for (let r = 0; r < 5; r++) {
+      const s = performance.now();
+      for (let i = 0; i < 8; i++) drawn();
+      render.push((performance.now() - s) / 8);
+    }
+    out[mode] = { update: median(update), render: median(render), frames: 5 * 480 + 5 * 8 };
+  }
+  player.remove();
+  return out;
+}

@@ -1,0 +1,58 @@
+// Frame-update time of the player in Chromium for two skeletons (the salsa couple, 60_01 + 61_01),
+// per view mode (issues 2 and 3):
+//   frame update 2 skeletons (sticks)            FK + bone nodes + layer updates + world matrices, no drawing
+//   frame update 2 skeletons (skeleton)          the same with the anatomical bones (256 meshes, spine blend)
+//   frame update+render 2 skeletons (sticks)     plus drawing a 960x540 frame (SwiftShader here: software)
+//   frame update+render 2 skeletons (skeleton)
+// All ms/frame (medians). The page side is bench/page-frame-browser.ts.
+//
+//   npm run bench -- --filter "frame update"     (registered in bench/run.ts), or npx tsx bench/page-frame.ts
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+import { createServer } from 'vite';
+import { CHROMIUM_ARGS, chromiumPath } from '../tests/browser/harness.ts';
+import { benchRecords, type BenchRecord } from './harness.ts';
+
+const ROOT = join(import.meta.dirname, '..');
+const round3 = (x: number): number => Number(x.toFixed(3));
+
+export async function pageFrameSuite(log: (line: string) => void = () => {}): Promise<BenchRecord[]> {
+  const server = await createServer({ root: ROOT, server: { port: 0, host: '127.0.0.1' }, logLevel: 'error' });
+  await server.listen();
+  const browser = await chromium.launch({ executablePath: chromiumPath(), headless: true, args: [...CHROMIUM_ARGS] });
+  try {
+    const address = server.httpServer!.address() as { port: number };
+    const page = await browser.newPage({ viewport: { width: 1000, height: 600 }, deviceScaleFactor: 1 });
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(String(e)));
+    // A blank document on the dev server's origin, so the page can import the app's modules.
+    await page.route('**/page-frame-bench.html', (r) => r.fulfill({ body: '<!doctype html><title>frame bench</title>', contentType: 'text/html' }));
+    await page.goto(`http://127.0.0.1:${address.port}/page-frame-bench.html`);
+    // A string, not a function: the page must not see the Node loader's helper names.
+    const r = (await page.evaluate("import('/bench/page-frame-browser.ts').then((m) => m.benchPageFrame(['sticks', 'skeleton']))")) as Record<
+      string,
+      { update: number; render: number }
+    >;
+    if (errors.length) throw new Error(`page errors: ${errors.join('; ')}`);
+    log(`  ${JSON.stringify(r)}`);
+    const records: BenchRecord[] = [];
+    for (const mode of ['sticks', 'skeleton']) {
+      records.push({ name: `frame update 2 skeletons (${mode})`, unit: 'ms/frame', value: round3(r[mode]!.update) });
+    }
+    for (const mode of ['sticks', 'skeleton']) {
+      records.push({ name: `frame update+render 2 skeletons (${mode})`, unit: 'ms/frame', value: round3(r[mode]!.render) });
+    }
+    return records;
+  } finally {
+    await browser.close();
+    await server.close();
+  }
+}
+
+benchRecords('frame update 2 skeletons (Chromium)', pageFrameSuite);
+
+const isMain = process.argv[1] && import.meta.url === new URL(`file://${process.argv[1]}`).href;
+if (isMain) {
+  const { registry } = await import('./harness.ts');
+  for (const entry of registry) for (const rec of await entry.run((line) => console.error(line))) console.log(`${rec.name.padEnd(44)} ${String(rec.value).padStart(10)}  ${rec.unit}`);
+}
