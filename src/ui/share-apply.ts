@@ -366,6 +366,28 @@ export function currentSources(player: SinewPlayer, baseHref = defaultBaseHref()
   return out;
 }
 
+/** Query parameters of `href` that are not about clips (kept when the address is rewritten). */
+function otherParams(href: string): string {
+  let params: URLSearchParams;
+  try {
+    params = new URL(href).searchParams;
+  } catch {
+    return '';
+  }
+  for (const key of ['asf', 'amc', 'clip']) params.delete(key);
+  return params.toString();
+}
+
+/** formatShareUrl, keeping the page's other query parameters (after the clips). */
+function addressFor(href: string, sources: Array<HostedSource | BundledSource>, state: ShareState): string {
+  const url = formatShareUrl(href, sources, state);
+  const extra = otherParams(href);
+  if (!extra) return url;
+  const hashAt = url.indexOf('#');
+  const [head, tail] = hashAt < 0 ? [url, ''] : [url.slice(0, hashAt), url.slice(hashAt)];
+  return `${head}${head.includes('?') ? '&' : '?'}${extra}${tail}`;
+}
+
 /**
  * The link to what the player shows now. `complete` is false when some figure was dropped in
  * (nothing hosted): the link leaves it out, and a self-contained link (./share-link.ts) is needed.
@@ -377,7 +399,7 @@ export function currentShareUrl(
 ): { url: string; complete: boolean; unlinked: number[] } {
   const { sources, data, complete, unlinked } = currentSources(player, options.baseHref);
   const state = currentShareState(player, options.withTime ?? 'always');
-  return { url: formatShareUrl(pageHref, sources, { ...state, data: data.length > 0 ? data : undefined }), complete, unlinked };
+  return { url: addressFor(pageHref, sources, { ...state, data: data.length > 0 ? data : undefined }), complete, unlinked };
 }
 
 export interface BindShareOptions {
@@ -406,7 +428,7 @@ export function bindShareState(player: SinewPlayer, history: HistoryLike, locati
     delayMs: options.delayMs ?? 250,
     formatUrl: (href, state) => {
       const { sources, data } = currentSources(player, baseHref);
-      return formatShareUrl(href, sources, { ...state, data: data.length > 0 ? data : undefined });
+      return addressFor(href, sources, { ...state, data: data.length > 0 ? data : undefined });
     },
   });
   const changed = (): void => sync.update(currentShareState(player, 'paused'));

@@ -170,7 +170,7 @@ describe('share links', () => {
   });
 
   it('the address follows the view with replaceState (no history entries), and an edited fragment is applied', async () => {
-    const s = await openLink('?clip=60_01');
+    const s = await openLink('?clip=60_01&lang=en'); // a parameter that is not about clips stays
     const page = s.page;
     const entries = await page.evaluate(() => history.length);
     await page.evaluate(() => {
@@ -183,7 +183,7 @@ describe('share links', () => {
       p.loopRange = [1.5, 6];
     });
     await expect.poll(() => page.evaluate(() => location.hash), { timeout: 3000 }).toBe('#t=3.2&speed=2&view=markers&cam=top&loop=1.5-6&color=off');
-    expect(await page.evaluate(() => [location.search, history.length])).toEqual(['?clip=60_01', entries]);
+    expect(await page.evaluate(() => [location.search, history.length])).toEqual(['?clip=60_01&lang=en', entries]);
     // Playing: the address holds no time (it would change every frame), still one history entry.
     await page.evaluate(() => document.querySelector('sinew-player')!.play());
     await expect.poll(() => page.evaluate(() => location.hash), { timeout: 3000 }).toBe('#speed=2&view=markers&cam=top&loop=1.5-6&color=off');
@@ -203,7 +203,7 @@ describe('share links', () => {
       document.querySelector<HTMLButtonElement>('#samples-button')!.click();
       document.querySelector<HTMLButtonElement>('[data-sample="salsa-couple"]')!.click();
     });
-    await expect.poll(() => page.evaluate(() => location.search), { timeout: 5000 }).toBe('?clip=60_01&clip=61_01');
+    await expect.poll(() => page.evaluate(() => location.search), { timeout: 5000 }).toBe('?clip=60_01&clip=61_01&lang=en');
     s.expectClean();
   });
 
