@@ -15,6 +15,7 @@ import {
   BufferGeometry,
   Color,
   DoubleSide,
+  FrontSide,
   Group,
   Mesh,
   MeshPhysicalMaterial,
@@ -111,11 +112,33 @@ export function anatomyGeometries(asset: AnatomyAsset): BufferGeometry[] {
       geometry.computeBoundingSphere();
       geometry.computeBoundingBox();
       geometry.name = m.name;
+      geometry.userData.closed = isClosedSurface(g.indices);
       return geometry;
     });
     geometries.set(asset, list);
   }
   return list;
+}
+
+/**
+ * True when every edge of the triangle list is shared by exactly two triangles (a watertight
+ * surface: its back faces can never be seen). The asset shares vertices along smooth surfaces, so
+ * index pairs are edges; 43 of the 128 source meshes have holes (discs, skull, scapula, ...).
+ */
+export function isClosedSurface(indices: ArrayLike<number>): boolean {
+  const uses = new Map<number, number>();
+  let n = 0;
+  for (let i = 0; i < indices.length; i++) n = Math.max(n, indices[i]! + 1);
+  for (let t = 0; t + 2 < indices.length; t += 3) {
+    for (let e = 0; e < 3; e++) {
+      const a = indices[t + e]!;
+      const b = indices[t + ((e + 1) % 3)]!;
+      const key = a < b ? a * n + b : b * n + a;
+      uses.set(key, (uses.get(key) ?? 0) + 1);
+    }
+  }
+  for (const count of uses.values()) if (count !== 2) return false;
+  return uses.size > 0;
 }
 
 type NoticeListener = (reason: string, ctx: FigureLayerContext) => void;
@@ -142,17 +165,26 @@ export function createBoneMaterial(tint?: Color): MeshPhysicalMaterial {
     sheenColor: new Color(BONE_SHEEN),
     clearcoat: 0.08,
     clearcoatRoughness: 0.6,
-    // Some source meshes are open (discs, parts of the skull): draw both faces.
+    // Some source meshes are open (discs, parts of the skull): draw both faces. The layer uses a
+    // FrontSide copy for closed meshes (no back faces flickering through thin edges, half the fill).
     side: DoubleSide,
   });
+}
+
+/** The same material drawing front faces only (for watertight meshes). */
+function frontSided(material: MeshPhysicalMaterial): MeshPhysicalMaterial {
+  const front = material.clone();
+  front.side = FrontSide;
+  return front;
 }
 
 export class AnatomyBoneLayer implements FigureLayer {
   readonly object = new Group();
   readonly meshes: Mesh[] = [];
   readonly apose: AnatomyPose;
-  private readonly material: MeshPhysicalMaterial;
-  private readonly highlightMaterial: MeshPhysicalMaterial;
+  /** [open meshes (both faces), closed meshes (front faces)]. */
+  private readonly materials: [MeshPhysicalMaterial, MeshPhysicalMaterial];
+  private readonly highlightMaterials: [MeshPhysicalMaterial, MeshPhysicalMaterial];
   private highlighted = -1;
 
   constructor(
@@ -162,13 +194,15 @@ export class AnatomyBoneLayer implements FigureLayer {
   ) {
     this.object.name = 'anatomy-bones';
     this.object.matrixAutoUpdate = false;
-    this.material = createBoneMaterial(tint);
-    this.highlightMaterial = createBoneMaterial();
-    this.highlightMaterial.color.set(HIGHLIGHT_COLOR);
-    this.highlightMaterial.emissive.set(HIGHLIGHT_COLOR).multiplyScalar(0.25);
+    const material = createBoneMaterial(tint);
+    const highlight = createBoneMaterial();
+    highlight.color.set(HIGHLIGHT_COLOR);
+    highlight.emissive.set(HIGHLIGHT_COLOR).multiplyScalar(0.25);
+    this.materials = [material, frontSided(material)];
+    this.highlightMaterials = [highlight, frontSided(highlight)];
     this.apose = createAnatomyPose(fit);
     fit.header.meshes.forEach((m, i) => {
-      const mesh = new Mesh(geometry[i], this.material);
+      const mesh = new Mesh(geometry[i], this.materials[geometry[i]!.userData.closed ? 1 : 0]);
       mesh.name = m.name;
       mesh.matrixAutoUpdate = false;
       const info: BoneInfo = { mesh: m.name, label: m.label, asfBone: fit.meshBoneName[i]!, segment: m.segment, side: m.side, index: i };
@@ -193,9 +227,10 @@ export class AnatomyBoneLayer implements FigureLayer {
   highlight(mesh: string | number | null): void {
     const i = mesh === null ? -1 : typeof mesh === 'number' ? mesh : (this.fit.asset.meshIndex.get(mesh) ?? -1);
     if (i === this.highlighted) return;
-    if (this.highlighted >= 0) this.meshes[this.highlighted]!.material = this.material;
+    const closed = (k: number): 0 | 1 => (this.meshes[k]!.geometry.userData.closed ? 1 : 0);
+    if (this.highlighted >= 0) this.meshes[this.highlighted]!.material = this.materials[closed(this.highlighted)];
     this.highlighted = i;
-    if (i >= 0) this.meshes[i]!.material = this.highlightMaterial;
+    if (i >= 0) this.meshes[i]!.material = this.highlightMaterials[closed(i)];
   }
 
   get highlightedBone(): BoneInfo | null {
@@ -213,8 +248,7 @@ export class AnatomyBoneLayer implements FigureLayer {
 
   dispose(): void {
     // Geometries are shared per page (anatomyGeometries); only the materials are this layer's.
-    this.material.dispose();
-    this.highlightMaterial.dispose();
+    for (const m of [...this.materials, ...this.highlightMaterials]) m.dispose();
   }
 }
 

@@ -1,0 +1,46 @@
+// Which bone meshes draw both faces: only those with holes (open edges), since a back face of a
+// watertight mesh is never visible and, drawn, shows through thin edges as speckles.
+import { readFileSync } from 'node:fs';
+import { Color, DoubleSide, FrontSide, type Material } from 'three';
+import { describe, expect, it } from 'vitest';
+import { decodeAnatomyAsset } from '../../src/anatomy/asset.ts';
+import { fitAnatomy } from '../../src/anatomy/fit.ts';
+import { parseAsf } from '../../src/formats/index.ts';
+import { buildSkeleton } from '../../src/kinematics/index.ts';
+import { AnatomyBoneLayer, anatomyGeometries, isClosedSurface } from '../../src/render/anatomy-layer.ts';
+
+const asset = decodeAnatomyAsset(readFileSync(new URL('../../public/anatomy/sinew-bones.bin', import.meta.url)));
+
+describe('closed and open bone meshes', () => {
+  it('isClosedSurface: a tetrahedron is closed, without one face it is not, a doubled face is not', () => {
+    const tetra = [0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2];
+    expect(isClosedSurface(tetra)).toBe(true);
+    expect(isClosedSurface(tetra.slice(3))).toBe(false);
+    expect(isClosedSurface([...tetra, 0, 2, 1])).toBe(false);
+    expect(isClosedSurface([])).toBe(false);
+  });
+
+  it('the asset: discs and the skull are open, long bones of the leg and most hand bones closed', () => {
+    const geometry = anatomyGeometries(asset);
+    const closed = new Map(geometry.map((g) => [g.name, g.userData.closed as boolean]));
+    // Counted from the asset's indices (every edge used twice): 85 of 128.
+    expect([...closed.values()].filter(Boolean)).toHaveLength(85);
+    for (const name of ['skull', 'disc_L4_L5', 'scapula_r', 'scapula_l', 'pelvis_r']) expect(closed.get(name)).toBe(false);
+    for (const name of ['femur_r', 'femur_l', 'tibia_r', 'capitate_r', 'capitate_l', 'T7', 'L3', 'sacrum']) expect(closed.get(name)).toBe(true);
+  });
+
+  it('the layer gives closed meshes a front-sided material, open ones a double-sided one, also when highlighted', () => {
+    const fit = fitAnatomy(buildSkeleton(parseAsf(readFileSync('tests/fixtures/cmu/02/02.asf', 'utf8'), '02.asf')), asset);
+    if (!fit.supported) throw new Error(fit.reason);
+    const layer = new AnatomyBoneLayer(fit, anatomyGeometries(asset), new Color('#e9b35a'));
+    const side = (name: string) => (layer.meshes.find((m) => m.name === name)!.material as Material).side;
+    expect(side('femur_r')).toBe(FrontSide);
+    expect(side('skull')).toBe(DoubleSide);
+    layer.highlight('femur_r');
+    expect(side('femur_r')).toBe(FrontSide);
+    layer.highlight('skull');
+    expect(side('skull')).toBe(DoubleSide);
+    expect(side('femur_r')).toBe(FrontSide);
+    layer.dispose();
+  });
+});
