@@ -19,13 +19,18 @@
 //             recording; event progress; attribute recording (while it runs) — ./record-feature.ts
 //   picking   hovered, selected, pickAt(x, y), select(d), boneChannels(figure, bone); attribute
 //             picking="off"; events hover, select (detail {kind, name, label, figure, ...})
+//   muscles   muscleColor, muscles, plot, addPlotMuscle/removePlotMuscle/clearPlot, muscleClientMode,
+//             muscleElements(f), muscleTrack(f), muscleState(name, f); attributes color, muscles, plot;
+//             events muscleselect, muscleplotchange, musclecolorchange, musclefilterchange,
+//             muscletrack, musclelayer — ./features/muscles.ts
 //   notice    notices; event notice (detail {message, code, figure, file, reason}), e.g. a non-CMU
 //             skeleton drawn as sticks in the 'skeleton' view
 //   loop range loopRange ([from, to] seconds or null: A-B repeat); event looprangechange
 //   clip data clipData(i) ({asfText, asf, amc, origin}), jointPositions(i, s) — for share links
 //   widget    attributes start, end (the range played), time (first position), alt, poster,
 //             loading="lazy|eager" (nothing heavy before it is near the viewport); off-screen
-//             pause; toBlob(); an error message over the view — ./features/widget-*.ts
+//             pause; toBlob(); an error message over the view; the `plot` drawn below the view
+//             — ./features/widget-*.ts
 //             The whole surface is data in docs/player-api.json (rendered into the README).
 
 import '../render'; // registers the built-in view modes
@@ -36,6 +41,7 @@ import { ControlsFeature } from './features/controls';
 import { KeyboardFeature } from './features/keyboard';
 import { LoadingFeature } from './features/loading';
 import { LoopRangeFeature } from './features/loop-range';
+import { MusclesFeature } from './features/muscles';
 import { NoticeFeature } from './features/notice';
 import { PickingFeature } from './features/picking';
 import { PlaybackFeature } from './features/playback';
@@ -43,17 +49,20 @@ import { ViewFeature } from './features/view';
 import { WidgetAttributesFeature } from './features/widget-attributes';
 import { WidgetFaceFeature } from './features/widget-face';
 import { LazyFeature } from './features/widget-lazy';
+import { WidgetPlotFeature } from './features/widget-plot';
 import { SinewPlayerBase } from './player-base';
 import { RecordFeature } from './record-feature';
 
-export class SinewPlayer extends WidgetFaceFeature(
-  LazyFeature(
-    WidgetAttributesFeature(
-      ClipDataFeature(
-        LoopRangeFeature(
-          RecordFeature(
-            NoticeFeature(
-              PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))))))),
+export class SinewPlayer extends WidgetPlotFeature(
+  WidgetFaceFeature(
+    LazyFeature(
+      WidgetAttributesFeature(
+        ClipDataFeature(
+          LoopRangeFeature(
+            RecordFeature(
+              NoticeFeature(
+                MusclesFeature(PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase))))))))),
+              ),
             ),
           ),
         ),
@@ -81,3 +90,4 @@ export type { PickDetail, BoneChannels, LayerPick, PickableLayer } from './featu
 export type { PlayerNoticeDetail } from './features/notice';
 export type { LoopRange } from './features/loop-range';
 export type { ClipInputWithOrigin, FigureClipData, FigureOrigin } from './features/clip-data';
+export type { MuscleElementEntry, MuscleStateNow, MuscleTrackDetail, PlottedMuscle } from './features/muscles';

@@ -26,7 +26,7 @@ export const playerStyles = /* css */ `
 }
 :host(:focus-visible) { box-shadow: inset 0 0 0 2px var(--sinew-accent); }
 * { box-sizing: border-box; }
-.viewport { position: absolute; inset: 0; overflow: hidden; }
+.viewport { position: absolute; inset: 0; overflow: hidden; container: player / inline-size; }
 canvas { display: block; width: 100%; height: 100%; touch-action: none; cursor: grab; }
 canvas:active { cursor: grabbing; }
 .overlay { position: absolute; inset: 0; pointer-events: none; }
@@ -105,9 +105,25 @@ select option { background: var(--sinew-surface-solid); color: var(--sinew-text)
 .status[data-show='true'] { display: block; }
 [hidden] { display: none !important; }
 
-@media (max-width: 560px) {
+/* Compact: the player's own width decides (a widget in a column, an iframe), not the window's. */
+.compact-select { display: none; }
+@container player (max-width: 700px) {
+  .segmented { display: none; }
+  .compact-select { display: block; background: var(--sinew-surface); backdrop-filter: blur(8px); }
+  .toolbar { top: 8px; }
+  .toolbar.left { left: 8px; }
+  .toolbar.right { right: 8px; }
   .frame, .speed-label { display: none; }
   .transport { gap: 6px; padding: 0 8px; }
-  .segmented button { padding: 6px 7px; }
+}
+@container player (max-width: 420px) {
+  .transport { height: 40px; gap: 4px; padding: 0 6px; }
+  .transport button { width: 28px; height: 28px; }
+  .transport button.play { width: 30px; height: 30px; }
+  .transport .step, .time .total { display: none; }
+  .transport select { padding: 4px 4px; }
+}
+@container player (max-width: 300px) {
+  .transport select, .transport button.loop { display: none; }
 }
 `;

@@ -190,7 +190,8 @@ export class MusclePlot {
       this.rebuildLegend();
     }
     const cssW = Math.max(1, Math.round(this.canvas.clientWidth));
-    const cssH = HEIGHT;
+    // The canvas' own height when laid out (the widget's plot strip is shorter), else the panel's.
+    const cssH = Math.round(this.canvas.clientHeight) || HEIGHT;
     const ratio = Math.min(2, window.devicePixelRatio || 1);
     const done = this.series.reduce((n, s) => n + (s.track?.framesDone ?? 0), 0);
     const key = `${cssW}x${cssH}@${ratio}|${this.quantityValue}|${this.series.map((s) => `${s.entry.figure}:${s.entry.name}`).join(',')}|${done}|${this.player.duration}`;

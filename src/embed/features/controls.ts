@@ -1,6 +1,8 @@
 // Built-in controls (attribute `controls`): a slim transport bar (play, step, time, scrubber, frame
 // number, speed, loop) and two toolbars (view modes, camera presets). They drive the element only
 // through its public API and follow it through its events, like any page script would.
+// Compact where the player is small (a widget in a column, an iframe): the toolbars turn into two
+// menus and the transport drops what does not fit (container queries in ../styles.ts).
 
 import { CAMERA_PRESETS, type CameraPreset } from '../../render';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
@@ -80,9 +82,9 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       const play = el('button', { className: 'play', title: 'Play (Space)' }, icon('play'));
       play.setAttribute('aria-label', 'Play');
       play.setAttribute('part', 'play-button');
-      const back = el('button', { title: 'Previous frame (,)' }, icon('back'));
+      const back = el('button', { title: 'Previous frame (,)', className: 'step' }, icon('back'));
       back.setAttribute('aria-label', 'Previous frame');
-      const forward = el('button', { title: 'Next frame (.)' }, icon('forward'));
+      const forward = el('button', { title: 'Next frame (.)', className: 'step' }, icon('forward'));
       forward.setAttribute('aria-label', 'Next frame');
       const current = el('span', { className: 'current', textContent: formatTime(0) });
       const total = el('span', { className: 'total', textContent: ` / ${formatTime(0)}` });
@@ -95,7 +97,7 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       const speed = el('select', { title: 'Playback speed' });
       speed.setAttribute('aria-label', 'Playback speed');
       for (const s of SPEEDS) speed.append(el('option', { value: String(s), textContent: `${s}x` }));
-      const loop = el('button', { title: 'Loop (L)' }, icon('loop'));
+      const loop = el('button', { title: 'Loop (L)', className: 'loop' }, icon('loop'));
       loop.setAttribute('aria-label', 'Loop');
       const transport = el('div', { className: 'transport' }, back, play, forward, time, scrub, frame, speed, loop);
       transport.setAttribute('part', 'transport');
@@ -121,6 +123,20 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
         cameraGroup.append(b);
       }
       cameras.append(cameraGroup);
+      // The compact forms of both toolbars (CSS shows either these or the button groups).
+      const viewSelect = el('select', { className: 'compact-select', title: 'View mode' });
+      viewSelect.setAttribute('aria-label', 'View mode');
+      viewSelect.addEventListener('change', () => (this.viewMode = viewSelect.value));
+      views.append(viewSelect);
+      const cameraSelect = el('select', { className: 'compact-select', title: 'Camera' });
+      cameraSelect.setAttribute('aria-label', 'Camera');
+      // Shown while the view is the reader's own orbit (no preset).
+      cameraSelect.append(el('option', { value: '', textContent: 'Camera', disabled: true }));
+      for (const preset of CAMERA_PRESETS) cameraSelect.append(el('option', { value: preset, textContent: CAMERA_LABELS[preset] }));
+      cameraSelect.addEventListener('change', () => {
+        if (cameraSelect.value) this.setCameraPreset(cameraSelect.value as CameraPreset);
+      });
+      cameras.append(cameraSelect);
       this.overlay.append(views, cameras, transport);
 
       play.addEventListener('click', () => this.togglePlay());
@@ -154,7 +170,7 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       this.addEventListener('viewmodeschange', () => this.refreshViews());
       this.addEventListener('camerachange', () => this.refreshCamera());
 
-      return { transport, views, viewGroup, cameras, cameraButtons, play, current, total, scrub, frame, speed, loop };
+      return { transport, views, viewGroup, viewSelect, cameras, cameraButtons, cameraSelect, play, current, total, scrub, frame, speed, loop };
     }
 
     private refreshAll(): void {
@@ -208,6 +224,8 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       const ui = this.ui;
       if (!ui) return;
       const current = this.viewMode;
+      ui.viewSelect.replaceChildren(...this.viewModes.map((mode) => el('option', { value: mode.id, textContent: mode.label })));
+      ui.viewSelect.value = current;
       ui.viewGroup.replaceChildren(
         ...this.viewModes.map((mode) => {
           const b = el('button', { textContent: mode.label, title: `${mode.label} view` });
@@ -224,6 +242,7 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       if (!ui) return;
       const preset = this.cameraPreset;
       for (const [p, b] of ui.cameraButtons) b.setAttribute('aria-pressed', String(p === preset));
+      ui.cameraSelect.value = preset ?? '';
     }
   }
   return Controls;
