@@ -9,6 +9,8 @@
 // element can import the class and its types from here too.
 
 export { SinewPlayer, TAG_NAME } from './sinew-player';
+// For pages that add a view mode of their own (src/render/layers.ts describes layers and modes).
+export { registerLayer, registerViewMode, type LayerKind, type ViewMode, type FigureLayer, type FigureLayerContext } from '../render';
 export type {
   ClipInput,
   SourceInput,
