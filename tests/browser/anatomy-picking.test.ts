@@ -3,9 +3,12 @@
 // joint angles over the clip (checked against the AMC text itself), and a non-CMU skeleton shows the
 // notice and is drawn as sticks.
 
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import type { Page } from 'playwright-core';
-import { dropFiles, fixtureText, pauseAt, useBrowserApp, waitForPlayer, type OpenOptions, type PageSession } from './harness';
+import { decodeAnatomyHeader } from '../../src/anatomy/asset';
+import { dropFiles, fixtureText, pauseAt, REPO_ROOT, useBrowserApp, waitForPlayer, type OpenOptions, type PageSession } from './harness';
 
 const app = useBrowserApp();
 const TIME = 5; // seconds into 60_01: the right arm is away from the body
@@ -274,6 +277,16 @@ describe('anatomical bones in the app: hover, click, tap', () => {
     expect(events[0]!.message).toContain('not a CMU skeleton');
     expect(events[0]!.reason).toContain('missing bones');
     expect(await s.page.evaluate(() => document.querySelector('sinew-player')!.notices.length)).toBe(1);
+    // Look at the 35 cm synthetic figure from close by, once the camera's own framing after the load is done.
+    await s.page.waitForTimeout(1500);
+    await s.page.evaluate(() => {
+      const p = document.querySelector('sinew-player')! as unknown as { pause(): void; cameraOrbit: unknown; playerFigures: Array<{ extent: { min: number[]; max: number[] } }> };
+      p.pause();
+      const e = p.playerFigures[0]!.extent;
+      const target = [0, 1, 2].map((a) => (e.min[a]! + e.max[a]!) / 2);
+      p.cameraOrbit = { azimuthDeg: 20, elevationDeg: 10, distance: 0.9, target };
+    });
+    await s.page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
     // Still in the 'skeleton' view; what is drawn is the stick layer (no bone meshes) in the figure's colour.
     const drawn = await s.page.evaluate(() => {
       const p = document.querySelector('sinew-player')! as unknown as {
@@ -283,11 +296,6 @@ describe('anatomical bones in the app: hover, click, tap', () => {
         capturePixels(): { data: Uint8Array };
         pause(): void;
       };
-      p.pause();
-      // The synthetic figure is 35 cm tall: look at it from close by.
-      const e = (p as unknown as { playerFigures: Array<{ extent: { min: number[]; max: number[] } }> }).playerFigures[0]!.extent;
-      const target = [0, 1, 2].map((a) => (e.min[a]! + e.max[a]!) / 2) as [number, number, number];
-      (p as unknown as { cameraOrbit: unknown }).cameraOrbit = { azimuthDeg: 20, elevationDeg: 10, distance: 0.9, target };
       const layers = p.playerFigures[0]!.view.activeLayers().map((l) => ({ id: l.id, object: l.layer.object.name, visible: l.layer.object.visible }));
       const d = p.capturePixels().data;
       let amber = 0;
@@ -312,6 +320,24 @@ describe('anatomical bones in the app: hover, click, tap', () => {
       return n;
     });
     expect(picks).toBe(0);
+    s.expectClean();
+  });
+});
+
+describe('anatomical credits in the app', () => {
+  it("the about box shows every credit line the bone asset carries (title, licence, credit), as text", async () => {
+    const { header } = decodeAnatomyHeader(new Uint8Array(readFileSync(join(REPO_ROOT, 'public/anatomy/sinew-bones.bin'))));
+    expect(header.credits.length).toBeGreaterThanOrEqual(3);
+    const s = await app.open();
+    const list = s.page.locator('#about #anatomy-credits');
+    const text = ((await list.textContent()) ?? '').replace(/\s+/g, ' ');
+    for (const c of header.credits) {
+      expect(text).toContain(c.title);
+      expect(text).toContain(c.licence);
+      expect(text).toContain(c.credit);
+    }
+    // Text only: no links or other markup inside the credit lines but the emphasis of the titles.
+    expect(await list.locator('a, img, script').count()).toBe(0);
     s.expectClean();
   });
 });
