@@ -18,6 +18,10 @@ const SUITES: Array<{ file: string; load: () => Promise<unknown> }> = [
     load: () =>
       import('./record.ts').then(async (m) => (await import('./harness.ts')).benchRecords('recording (Chromium)', m.recordBenchSuite)),
   },
+  {
+    file: 'startup.ts',
+    load: () => import('./startup.ts').then(async (m) => (await import('./harness.ts')).benchRecords('startup (Chromium)', m.startupBenchSuite)),
+  },
 ];
 
 const args = process.argv.slice(2);
