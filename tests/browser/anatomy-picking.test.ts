@@ -134,6 +134,13 @@ describe('anatomical bones in the app: hover, click, tap', () => {
     // pointOn's hits sample the bone every 3 px: it covers about hits * 9 pixels; most of them turn.
     expect(lit).toBeGreaterThan(target.hits * 9 * 0.4);
     expect(lit).toBeGreaterThan(before * 5 + 50);
+    // Playing with the pointer at rest: the arm moves away and the label follows what is under the
+    // pointer now (hover fires again without any pointer event).
+    const seen = events.length;
+    await s.page.evaluate(() => document.querySelector('sinew-player')!.play());
+    await expect.poll(() => events.length, { timeout: 10_000 }).toBeGreaterThan(seen);
+    await s.page.evaluate(() => document.querySelector('sinew-player')!.pause());
+    await pauseAt(s.page, TIME);
     // Away from the figure: the label goes, the highlight goes, hover fires with null.
     const away = await s.page.evaluate(() => {
       const r = document.querySelector('sinew-player')!.getBoundingClientRect();

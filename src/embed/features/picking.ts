@@ -11,7 +11,7 @@
 //
 // A click is a press and release within CLICK_SLOP px and CLICK_MS, so dragging to orbit never
 // selects. Touch has no hover: a tap selects (and highlights). Hover raycasts at most once per
-// animation frame. While a recording runs (attribute `recording`) highlights are hidden so they do
+// animation frame, and every HOVER_REPICK_MS while the figures move under a still pointer. While a recording runs (attribute `recording`) highlights are hidden so they do
 // not end up in the video.
 
 import { Raycaster, Vector2, Vector3 } from 'three';
@@ -84,6 +84,8 @@ const KIND_BY_LAYER: Record<string, string> = { 'anatomy-bones': 'bone', muscles
 const CLICK_SLOP = 6;
 const CLICK_MS = 600;
 const TOOLTIP_OFFSET = { x: 14, y: 18 };
+/** While playing, how often the thing under a resting mouse pointer is looked up again. */
+const HOVER_REPICK_MS = 100;
 const DEG = 180 / Math.PI;
 
 const tooltipStyles = /* css */ `
@@ -117,6 +119,9 @@ export function PickingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
     private hoverFrame = 0;
     private hoverX = 0;
     private hoverY = 0;
+    /** A mouse (not touch) pointer rests over the canvas at hoverX/Y. */
+    private pointerOver = false;
+    private lastHoverPick = 0;
     private press: { id: number; x: number; y: number; t: number } | null = null;
     /** Layers we told to highlight something, so they can be told to stop. */
     private readonly lit = new Set<PickableLayer>();
@@ -244,10 +249,12 @@ export function PickingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
     private readonly onPointerMove = (e: PointerEvent): void => {
       if (e.pointerType === 'touch' || !this.pickingOn) return;
       if (e.target !== this.canvas) {
+        this.pointerOver = false;
         this.setHover(null); // over the toolbars
         return;
       }
       // Dragging (orbit, pan): no hover work until the buttons are up.
+      this.pointerOver = e.buttons === 0;
       if (e.buttons !== 0) return;
       this.hoverX = e.clientX;
       this.hoverY = e.clientY;
@@ -256,8 +263,19 @@ export function PickingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
 
     private readonly onHoverFrame = (): void => {
       this.hoverFrame = 0;
+      this.lastHoverPick = performance.now();
       this.setHover(this.pickAt(this.hoverX, this.hoverY));
     };
+
+    protected override tick(now: number, dt: number): boolean {
+      const more = super.tick(now, dt);
+      // The figures move under a resting pointer: keep the label on what is under it now.
+      if (more && this.pointerOver && !this.hoverFrame && now - this.lastHoverPick >= HOVER_REPICK_MS && this.pickingOn) {
+        this.lastHoverPick = now;
+        this.setHover(this.pickAt(this.hoverX, this.hoverY));
+      }
+      return more;
+    }
 
     private readonly onPointerDown = (e: PointerEvent): void => {
       if (e.target !== this.canvas || !e.isPrimary) return;
@@ -279,6 +297,7 @@ export function PickingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
     };
 
     private readonly onPointerLeave = (): void => {
+      this.pointerOver = false;
       if (this.hoverFrame) cancelAnimationFrame(this.hoverFrame);
       this.hoverFrame = 0;
       this.setHover(null);
