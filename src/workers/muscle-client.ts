@@ -11,6 +11,7 @@
 import { createMuscleEvaluator, createMuscleFrame, type MuscleEvaluator } from '../muscles/evaluate.ts';
 import type { MuscleFrame, MuscleSystem } from '../muscles/types.ts';
 import { frameTransfer, type MuscleFrameMessage, type MuscleFrameSet, type MuscleReply, type MuscleRequest } from './muscle-protocol.ts';
+import { connectSharedMuscleWorker } from './shared-muscle-worker.ts';
 
 /** The part of the Worker interface the client uses (a MessagePort-backed stand-in works in tests). */
 export interface MuscleWorkerLike {
@@ -300,7 +301,7 @@ export class MuscleClient {
 }
 
 /** The only place a muscle Worker is created (Vite bundles the worker from this exact expression). */
+/** A channel to the page's one muscle worker (shared by every client: ./shared-muscle-worker.ts). */
 function createModuleWorker(): MuscleWorkerLike | null {
-  if (typeof Worker === 'undefined') return null;
-  return new Worker(new URL('./muscle-worker.ts', import.meta.url), { type: 'module', name: 'sinew-muscles' }) as unknown as MuscleWorkerLike;
+  return connectSharedMuscleWorker();
 }

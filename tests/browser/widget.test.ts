@@ -334,5 +334,34 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
     expect(back!.distance).toBeCloseTo(orbit!.distance, 3);
     s.expectClean();
   });
+
+  it('runs the muscles of several players in one worker', async () => {
+    const s = await openWidgetPage(
+      `<sinew-player id="a" ${WALK} view="muscles" time="1"></sinew-player><sinew-player id="b" ${RUN} view="muscles-only" time="0.5"></sinew-player>`,
+      'sinew-player { width: 320px; height: 240px; }',
+    );
+    await s.page.waitForFunction(
+      () =>
+        ['a', 'b'].every((id) => {
+          const p = document.getElementById(id) as HTMLElementTagNameMap['sinew-player'];
+          return p.muscleClientMode === 'worker' && (p.muscleState('rectus_femoris_r')?.length ?? 0) > 0;
+        }),
+      null,
+      { timeout: 30_000 },
+    );
+    // Both players' muscles were built from the worker's frames (each a different clip and pose).
+    const drawn = await s.page.evaluate(() =>
+      ['a', 'b'].map((id) => {
+        const p = document.getElementById(id) as HTMLElementTagNameMap['sinew-player'];
+        return p.muscleState('rectus_femoris_r')?.length ?? NaN;
+      }),
+    );
+    expect(drawn[0]).toBeGreaterThan(0.2);
+    expect(drawn[1]).toBeGreaterThan(0.2);
+    expect(drawn[0]).not.toBe(drawn[1]);
+    const muscleWorkers = s.page.workers().filter((w) => /muscle-worker/.test(w.url()));
+    expect(muscleWorkers).toHaveLength(1);
+    s.expectClean();
+  });
 });
 
