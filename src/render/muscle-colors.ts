@@ -24,6 +24,12 @@ export interface MuscleColorScale {
 }
 
 /**
+ * The middle of both state scales: a cool mid grey, so a muscle at rest reads neither as bone
+ * (ivory) nor as a value; the ends are saturated and light, so they stand out of it.
+ */
+export const STATE_NEUTRAL = '#7c818c';
+
+/**
  * Length relative to rest: strain L / L_rest - 1. Shortening blue, lengthening orange; +-25 % spans
  * the range of the big joints' muscles in everyday motion.
  */
@@ -32,25 +38,26 @@ export const LENGTH_SCALE: MuscleColorScale = {
   min: -0.25,
   max: 0.25,
   unit: 'strain (L / L_rest - 1)',
-  low: '#2f6bd6',
-  mid: '#e9e1da',
-  high: '#e0672a',
+  low: '#3d8bff',
+  mid: STATE_NEUTRAL,
+  high: '#ff7a2e',
   lowLabel: 'shorter than rest',
   highLabel: 'longer than rest',
 };
 
 /**
  * Shortening velocity in rest lengths per second. Concentric (shortening, positive) green, eccentric
- * (lengthening, negative) purple; +-1.5 L_rest/s covers brisk arm and leg motion.
+ * (lengthening, negative) purple; +-1 L_rest/s is brisk: the right biceps of the punch clip (02_05)
+ * peaks at 0.86, and two dozen muscles pass 0.6 at once mid-punch.
  */
 export const VELOCITY_SCALE: MuscleColorScale = {
   mode: 'velocity',
-  min: -1.5,
-  max: 1.5,
+  min: -1,
+  max: 1,
   unit: 'shortening velocity (L_rest / s)',
-  low: '#8a3fb8',
-  mid: '#e9e1da',
-  high: '#1f9a5a',
+  low: '#c05cf0',
+  mid: STATE_NEUTRAL,
+  high: '#2fd07a',
   lowLabel: 'eccentric (lengthening)',
   highLabel: 'concentric (shortening)',
 };

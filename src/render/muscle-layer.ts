@@ -111,8 +111,13 @@ const MAX_VELOCITY_DT = 0.25;
 /** Highlight strength (texel alpha) of the hovered / picked element and of the other selected ones. */
 const PICKED_GLOW = 1;
 const SELECTED_GLOW = 0.55;
-/** Fibre striations around a belly (per full turn) and their contrast in the anatomical look. */
-const FIBRE_STRIPES = 7;
+/** Fibre striations around a belly (per full turn). */
+const FIBRE_STRIPES = 11;
+/**
+ * Neighbouring bellies (the deltoid's strips, the pectoral chains) differ a little in shade, as
+ * separate fascicles do, so they read as separate: +-this share of brightness, fixed per element.
+ */
+const SHADE_SPREAD = 0.14;
 /** Share of a belly's length (from a tendon end) that turns pale and tendinous. */
 const APONEUROSIS_SHARE = 0.2;
 
@@ -562,13 +567,13 @@ export class MuscleLayer implements FigureLayer {
 function createMuscleMaterial(colors: DataTexture, n: number, detail: { value: number }): MeshPhysicalMaterial {
   const material = new MeshPhysicalMaterial({
     color: 0xffffff,
-    roughness: 0.48,
+    roughness: 0.56,
     metalness: 0,
-    sheen: 0.7,
-    sheenRoughness: 0.35,
-    sheenColor: new Color('#ff9a8a'),
-    clearcoat: 0.18,
-    clearcoatRoughness: 0.42,
+    sheen: 0.8,
+    sheenRoughness: 0.4,
+    sheenColor: new Color('#ff8f80'),
+    clearcoat: 0.1,
+    clearcoatRoughness: 0.5,
   });
   const tendon = hexToLinear(TENDON_COLOR) as number[];
   const glsl = (x: number): string => x.toFixed(4);
@@ -582,6 +587,7 @@ function createMuscleMaterial(colors: DataTexture, n: number, detail: { value: n
 attribute float muscleId;
 attribute vec3 muscleFibre;
 uniform sampler2D muscleColors;
+uniform float muscleDetail;
 varying vec4 vMuscleColor;
 varying vec3 vMuscleFibre;`,
       )
@@ -589,6 +595,8 @@ varying vec3 vMuscleFibre;`,
         '#include <begin_vertex>',
         `#include <begin_vertex>
 vMuscleColor = texture2D(muscleColors, vec2((muscleId + 0.5) / ${n.toFixed(1)}, 0.5));
+// Golden-ratio steps: consecutive elements (one muscle's bellies) get well separated shades.
+vMuscleColor.rgb *= 1.0 + muscleDetail * ${SHADE_SPREAD.toFixed(3)} * (2.0 * fract(muscleId * 0.6180339887) - 1.0);
 vMuscleFibre = muscleFibre;`,
       );
     shader.fragmentShader = shader.fragmentShader
@@ -605,7 +613,7 @@ varying vec3 vMuscleFibre;`,
 // Fibre bundles: striations around the axis (angle from the interpolated cos/sin: no seam).
 float fibreAngle = atan(vMuscleFibre.y, vMuscleFibre.x);
 float fibre = 0.5 + 0.5 * sin(fibreAngle * ${FIBRE_STRIPES.toFixed(1)});
-vec3 belly = vMuscleColor.rgb * (1.0 - muscleDetail * 0.16 * fibre);
+vec3 belly = vMuscleColor.rgb * (1.0 - muscleDetail * 0.3 * fibre * fibre);
 // Where a belly runs into its tendon it turns pale (aponeurosis).
 float aponeurosis = muscleDetail * smoothstep(0.0, 1.0, vMuscleFibre.z) * 0.8;
 diffuseColor.rgb *= mix(belly, vec3(${glsl(tendon[0])}, ${glsl(tendon[1])}, ${glsl(tendon[2])}), aponeurosis);

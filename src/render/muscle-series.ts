@@ -6,21 +6,27 @@
 //   job.track.lengthAt(e, seconds)   // metres, as far as computed (job.track.framesDone)
 //   await job.done                   // the whole clip
 //
-// Where it runs: a MuscleClient of its own (src/workers: a module Worker; without one, the same
-// evaluator on the main thread). In a worker the main thread only does FK and places the landmarks
-// per frame (~0.02 ms), one frame in flight at a time (the client keeps only the newest queued
-// request). On the main thread frames run in slices of at most SLICE_MS, each slice a task of its
-// own, so input and rendering get their turn.
+// Where it runs: a batch client of its own (src/workers/muscle-lengths.ts: a module Worker; without
+// one, or if it fails, the same evaluator here). With the worker the main thread only does FK and
+// places the landmarks (~0.02 ms a frame) for BATCH_FRAMES frames per round trip. On the main thread
+// frames run in slices of at most SLICE_MS, each slice a task of its own, so input and rendering get
+// their turn.
 //
 // Units: lengths in metres (the player's), time in seconds of clip time, frame f at f / frameRate.
 import type { AmcData } from '../formats/types';
 import { computePose, createPose } from '../kinematics';
 import type { Pose, Skeleton } from '../kinematics/types';
-import { EF, ELEMENT_FLOAT_STRIDE, METRIC_STRIDE, MX, type MuscleSystem } from '../muscles/types';
-import { MuscleClient, type MuscleClientOptions } from '../workers/muscle-client';
+import { EF, ELEMENT_FLOAT_STRIDE, type MuscleSystem } from '../muscles/types';
+import { MuscleLengthsClient, type MuscleLengthsOptions } from '../workers/muscle-lengths';
 
 /** Main-thread fallback: longest run of frames per task, ms. */
 const SLICE_MS = 8;
+/**
+ * Frames per worker round trip: the first batch small (the plot shows something at once), then
+ * doubling up to the largest (~0.25 s of evaluation), since each reply may wait for a busy main thread.
+ */
+const FIRST_BATCH_FRAMES = 64;
+const BATCH_FRAMES = 512;
 /**
  * Half-width of the centred difference for velocities, seconds: mocap markers jitter, and a span of
  * about 1/30 s on each side keeps that noise out of the velocity without blurring a punch.
@@ -72,16 +78,19 @@ export class MuscleTrack {
     return Math.min(this.frameCount - 1, f + this.halfSpan) < this.framesDone;
   }
 
-  /** Records frame f's metrics (METRIC_STRIDE floats per element). */
-  store(frame: number, metrics: Float32Array): void {
+  /** Records `frames` frames from `first` on: lengths[k * elementCount + e] for frame first + k. */
+  store(first: number, lengths: Float32Array, frames: number): void {
     const n = this.elementCount;
-    const o = frame * n;
-    for (let e = 0; e < n; e++) {
-      const L = metrics[e * METRIC_STRIDE + MX.pathLength];
-      this.lengths[o + e] = L;
-      if (L < this.minLength[e]) this.minLength[e] = L;
-      if (L > this.maxLength[e]) this.maxLength[e] = L;
+    for (let k = 0; k < frames; k++) {
+      const o = (first + k) * n;
+      for (let e = 0; e < n; e++) {
+        const L = lengths[k * n + e];
+        this.lengths[o + e] = L;
+        if (L < this.minLength[e]) this.minLength[e] = L;
+        if (L > this.maxLength[e]) this.maxLength[e] = L;
+      }
     }
+    this.framesDone = Math.max(this.framesDone, first + frames);
   }
 
   /** Path length of element e at clip time `seconds` (linear between frames, held at the ends), metres. */
@@ -122,8 +131,8 @@ export interface MuscleTrackSource {
   place(pose: Pose, out: Float32Array): unknown;
   skeleton: Skeleton;
   motion: AmcData;
-  /** Worker options for the track's own client (default: a module Worker, main-thread fallback). */
-  client?: MuscleClientOptions;
+  /** Where to evaluate (default: a module Worker, main-thread fallback). */
+  client?: MuscleLengthsOptions;
   /** Called after every computed batch (for a progress display or a redraw). */
   onprogress?: (track: MuscleTrack) => void;
 }
@@ -132,96 +141,91 @@ export interface MuscleTrackJob {
   readonly track: MuscleTrack;
   /** Resolves with the track once every frame is in; rejects if cancelled first. */
   readonly done: Promise<MuscleTrack>;
-  /** 'worker' or 'main': where the frames are evaluated (after the job: where the last one was). */
+  /** 'worker' or 'main': where the frames are evaluated (after the job: where the last batch was). */
   readonly mode: 'worker' | 'main';
-  /** Stops the job and frees its worker (a finished job just frees it). */
+  /** Stops the job and frees its worker (a finished job has freed it already). */
   cancel(): void;
 }
+
+const nextTask = (): Promise<void> => new Promise((resolve) => setTimeout(resolve, 0));
 
 export function computeMuscleTrack(source: MuscleTrackSource): MuscleTrackJob {
   const { system, skeleton, motion } = source;
   const track = new MuscleTrack(system, motion.frameCount, motion.frameRate);
-  let timer: ReturnType<typeof setTimeout> | null = null;
-  let cancelled = false;
-  let finished = false;
-  const client = new MuscleClient(system, {
-    ...source.client,
-    onFallback: (reason) => {
-      source.client?.onFallback?.(reason);
-      // The worker died mid-clip: carry on here (the client redoes the frame in flight itself).
-      if (!timer && !finished && !cancelled) timer = setTimeout(slice, 0);
-    },
-  });
+  const client = new MuscleLengthsClient(system, source.client);
   const pose: Pose = createPose(skeleton, 'meters');
-  const world = new Float32Array(system.landmarks.length * 3);
-  let resolveDone!: (t: MuscleTrack) => void;
-  let rejectDone!: (e: Error) => void;
-  const done = new Promise<MuscleTrack>((resolve, reject) => {
-    resolveDone = resolve;
-    rejectDone = reject;
-  });
-  done.catch(() => {}); // a cancelled job is not an unhandled rejection
+  const stride = system.landmarks.length * 3;
+  const n = system.elements.length;
+  let worlds: Float32Array = new Float32Array(BATCH_FRAMES * stride);
+  let lengths: Float32Array = new Float32Array(BATCH_FRAMES * n);
+  const one = new Float32Array(stride);
+  let cancelled = false;
+  let mode: 'worker' | 'main' = client.mode;
+  let batch = FIRST_BATCH_FRAMES;
 
-  /** Where the latest frame was evaluated (the client says 'main' once disposed). */
-  let usedMode: 'worker' | 'main' = client.mode;
-  const finish = (): void => {
-    finished = true;
-    usedMode = client.mode;
+  /** World landmarks of frames first .. first + count - 1 into worlds. */
+  const place = (first: number, count: number): void => {
+    for (let k = 0; k < count; k++) {
+      computePose(skeleton, motion, first + k, pose);
+      source.place(pose, one);
+      worlds.set(one, k * stride);
+    }
+  };
+
+  const run = async (): Promise<MuscleTrack> => {
+    while (!track.complete) {
+      if (cancelled) throw new Error('muscle track cancelled');
+      const first = track.framesDone;
+      if (client.mode === 'worker') {
+        const count = Math.min(batch, track.frameCount - first);
+        batch = Math.min(BATCH_FRAMES, batch * 2);
+        place(first, count);
+        try {
+          const back = await client.measure(worlds, count, lengths);
+          worlds = back.worlds;
+          lengths = back.lengths;
+        } catch {
+          // The worker failed (the buffers went with it): carry on here.
+          if (cancelled) throw new Error('muscle track cancelled');
+          worlds = new Float32Array(BATCH_FRAMES * stride);
+          lengths = new Float32Array(BATCH_FRAMES * n);
+          continue;
+        }
+        if (cancelled) throw new Error('muscle track cancelled');
+        mode = 'worker';
+        track.store(first, lengths, count);
+      } else {
+        mode = 'main';
+        const t0 = performance.now();
+        while (!track.complete && performance.now() - t0 < SLICE_MS) {
+          const at = track.framesDone;
+          place(at, 1);
+          await client.measure(worlds, 1, lengths);
+          track.store(at, lengths, 1);
+        }
+        source.onprogress?.(track);
+        if (!track.complete) await nextTask();
+        continue;
+      }
+      source.onprogress?.(track);
+    }
     client.dispose();
     source.onprogress?.(track);
-    resolveDone(track);
-  };
-  const request = (f: number): void => {
-    computePose(skeleton, motion, f, pose);
-    source.place(pose, world);
-    client.generate(world, f);
+    return track;
   };
 
-  // Each finished frame (worker: asynchronously; main thread: inside generate()).
-  client.onframe = (frame, _id, tag) => {
-    if (cancelled || finished) return;
-    if (tag !== track.framesDone) return; // the client's rest frame or a stale one
-    track.store(tag, frame.metrics);
-    track.framesDone = tag + 1;
-    if (client.mode === 'worker') {
-      if (track.complete) finish();
-      else {
-        if (track.framesDone % 64 === 0) source.onprogress?.(track);
-        request(track.framesDone);
-      }
-    }
-  };
-
-  // Main thread (no worker, or the worker died): slices of frames, one task each.
-  function slice(): void {
-    timer = null;
-    if (cancelled || finished) return;
-    const t0 = performance.now();
-    while (!track.complete && performance.now() - t0 < SLICE_MS) request(track.framesDone);
-    if (track.complete) finish();
-    else {
-      source.onprogress?.(track);
-      timer = setTimeout(slice, 0);
-    }
-  }
-
-  if (track.frameCount === 0) finish();
-  else if (client.mode === 'worker') request(0);
-  else timer = setTimeout(slice, 0);
-
+  const done = track.frameCount === 0 ? Promise.resolve(track) : run();
+  done.catch(() => client.dispose()); // a cancelled job is not an unhandled rejection
   return {
     track,
     done,
     get mode() {
-      return finished || cancelled ? usedMode : client.mode;
+      return mode;
     },
     cancel() {
-      if (cancelled || finished) return;
+      if (cancelled || track.complete) return;
       cancelled = true;
-      usedMode = client.mode;
-      if (timer) clearTimeout(timer);
       client.dispose();
-      rejectDone(new Error('muscle track cancelled'));
     },
   };
 }

@@ -8,6 +8,7 @@ import type { ClipInput } from '../embed/clip';
 import { formatTime } from '../embed/features/controls';
 import type { PlayerNoticeDetail } from '../embed/features/notice';
 import { BonePanel } from './bone-panel';
+import { mountMusclePanel, type MusclePanel } from './muscle-panel';
 import { BUNDLED_CLIPS, DEFAULT_CLIP } from './share-clips';
 import { planDrop } from './drop';
 import { ShareUi } from './share-ui';
@@ -48,6 +49,8 @@ export class App {
   private dragDepth = 0;
   /** Name, ASF bone and joint angles of the bone clicked in the player. */
   bonePanel: BonePanel | null = null;
+  /** Muscle colour, legend, filters and the plot of the clicked muscles. */
+  musclePanel: MusclePanel | null = null;
   /** Share links: what the address names, the address following the view, the Share button. */
   share: ShareUi | null = null;
 
@@ -62,6 +65,7 @@ export class App {
     // E.g. a non-CMU skeleton shown as sticks instead of anatomical bones.
     this.player.addEventListener('notice', (e) => this.showNotice((e as CustomEvent<PlayerNoticeDetail>).detail.message));
     this.bonePanel = new BonePanel(this.player, document.querySelector<HTMLElement>('aside.side')!);
+    this.musclePanel = mountMusclePanel(this.player, document.querySelector<HTMLElement>('aside.side')!);
     this.setupFilePicker();
     this.setupDragAndDrop();
     this.setupSamples();

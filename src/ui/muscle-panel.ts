@@ -149,8 +149,8 @@ export class MusclePanel {
 /** Builds the card and puts it into the side panel, after the figures card. */
 export function mountMusclePanel(player: MusclePanelHost, side: Element): MusclePanel {
   const panel = new MusclePanel(player);
-  const first = side.querySelector('.card');
-  if (first) first.after(panel.element);
+  const figures = side.querySelector('#figures')?.closest('.card');
+  if (figures) figures.after(panel.element);
   else side.prepend(panel.element);
   return panel;
 }

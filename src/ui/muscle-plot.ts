@@ -25,6 +25,7 @@ export type MusclePlotHost = HTMLElement &
   };
 
 const MARGIN = { left: 40, right: 8, top: 8, bottom: 18 };
+const PLOT_BACKGROUND = '#121418';
 const HEIGHT = 150;
 
 interface Series {
@@ -222,7 +223,9 @@ export class MusclePlot {
     const g = c.getContext('2d');
     if (!g) return;
     g.setTransform(ratio, 0, 0, ratio, 0, 0);
-    g.clearRect(0, 0, cssW, cssH);
+    // Opaque: the picture is the same whatever lies behind it (and reads back as it looks).
+    g.fillStyle = PLOT_BACKGROUND;
+    g.fillRect(0, 0, cssW, cssH);
     const x0 = MARGIN.left;
     const y0 = MARGIN.top;
     const pw = Math.max(10, cssW - MARGIN.left - MARGIN.right);

@@ -14,6 +14,7 @@ import { chromium, type Browser, type Page } from 'playwright-core';
 import { build, preview, type PreviewServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CHROMIUM_ARGS, chromiumPath, pauseAt, REPO_ROOT } from './harness';
+import { imageStats } from './image-compare';
 
 const REFERENCE_DIR = join(REPO_ROOT, 'tests/browser/reference');
 const UPDATE = process.env.SINEW_UPDATE_REFERENCES === '1';
@@ -92,48 +93,8 @@ async function shoot(query: string, seconds: number): Promise<Shot> {
   }
 }
 
-/** Pixel statistics computed in the browser (it decodes PNG): differences to a reference, bone pixels. */
-async function analyse(png: Buffer, reference: Buffer | null): Promise<{ bone: number; amber: number; differing: number; meanDiff: number }> {
-  const page = await browser.newPage();
-  try {
-    return await page.evaluate(
-      async ([a, b]) => {
-        const pixels = async (b64: string) => {
-          const blob = await (await fetch(`data:image/png;base64,${b64}`)).blob();
-          const bmp = await createImageBitmap(blob);
-          const c = new OffscreenCanvas(bmp.width, bmp.height);
-          const g = c.getContext('2d')!;
-          g.drawImage(bmp, 0, 0);
-          return g.getImageData(0, 0, bmp.width, bmp.height).data;
-        };
-        const p = await pixels(a!);
-        // Ivory bone (#e8dcc2 lit): light, and only a little warm: blue/red above 0.72 (the stick
-        // skeleton's amber is 0.39, its joints 0.61; floor and background are dark).
-        let bone = 0;
-        let amber = 0; // the first figure's colour, #e9b35a, as the stick skeleton draws it
-        for (let i = 0; i < p.length; i += 4) {
-          const r = p[i]!, g = p[i + 1]!, bl = p[i + 2]!;
-          if (r > 100 && r >= bl && bl / r > 0.72 && g / r > 0.85) bone++;
-          if (r > 90 && bl / r < 0.5 && g / r > 0.55) amber++;
-        }
-        if (!b) return { bone, amber, differing: 0, meanDiff: 0 };
-        const q = await pixels(b);
-        if (q.length !== p.length) return { bone, amber, differing: 1, meanDiff: 255 };
-        let differing = 0;
-        let sum = 0;
-        for (let i = 0; i < p.length; i += 4) {
-          const d = Math.max(Math.abs(p[i]! - q[i]!), Math.abs(p[i + 1]! - q[i + 1]!), Math.abs(p[i + 2]! - q[i + 2]!));
-          sum += d;
-          if (d > 48) differing++;
-        }
-        return { bone, amber, differing: differing / (p.length / 4), meanDiff: sum / (p.length / 4) };
-      },
-      [png.toString('base64'), reference ? reference.toString('base64') : null] as const,
-    );
-  } finally {
-    await page.close();
-  }
-}
+/** Pixel statistics (bone and amber pixels, differences to a reference): ./image-compare.ts. */
+const analyse = (png: Buffer, reference: Buffer | null) => imageStats(browser, png, reference);
 
 const VIEWS = [
   { name: 'rest-front', query: 'rest=1&cam=front', time: 0 },

@@ -113,8 +113,8 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
     /** Clip time of the pose last shown (what the layers' velocities are timed by). */
     private muscleClock = 0;
     private unsubscribeLayers: (() => void) | null = null;
-    private readonly tracks = new Map<PlayerFigure, MuscleTrackJob>();
-    private warnedSelection = '';
+    private readonly muscleTracks = new Map<PlayerFigure, MuscleTrackJob>();
+    private warnedMuscleSelection = '';
 
     get muscleColor(): MuscleColorMode {
       const v = this.getAttribute('color');
@@ -206,17 +206,17 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
         const figure = this.playerFigures.find((f) => f.view?.root === ctx.root);
         if (figure) this.wireLayer(figure, layer);
       });
-      this.addEventListener('select', this.onSelect);
+      this.addEventListener('select', this.onMuscleSelect);
     }
 
     override disconnectedCallback(): void {
       super.disconnectedCallback();
       this.unsubscribeLayers?.();
       this.unsubscribeLayers = null;
-      this.removeEventListener('select', this.onSelect);
+      this.removeEventListener('select', this.onMuscleSelect);
       // The views (and layers) go with the stage; so do the background jobs.
-      for (const job of this.tracks.values()) job.cancel();
-      this.tracks.clear();
+      for (const job of this.muscleTracks.values()) job.cancel();
+      this.muscleTracks.clear();
     }
 
     override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
@@ -225,16 +225,16 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       if (name === 'color') {
         for (const layer of this.allLayers()) layer.setColorMode(this.muscleColor);
         if (this.muscleColor === 'velocity') this.ensureAllTracks();
-        this.emit('musclecolorchange');
+        this.emitMuscleEvent('musclecolorchange');
         this.requestRender();
       } else if (name === 'muscles') {
         for (const layer of this.allLayers()) this.applyFilter(layer);
-        this.emit('musclefilterchange');
+        this.emitMuscleEvent('musclefilterchange');
         this.requestRender();
       } else if (name === 'plot') {
         this.applySelections();
         if (this.plot.length > 0) this.ensureAllTracks();
-        this.emit('muscleplotchange');
+        this.emitMuscleEvent('muscleplotchange');
         this.requestRender();
       } else if (name === 'recording') {
         for (const layer of this.allLayers()) layer.synchronous = value !== null;
@@ -248,10 +248,10 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
 
     protected override figuresChanged(): void {
       super.figuresChanged();
-      for (const [figure, job] of this.tracks) {
+      for (const [figure, job] of this.muscleTracks) {
         if (!this.playerFigures.includes(figure)) {
           job.cancel();
-          this.tracks.delete(figure);
+          this.muscleTracks.delete(figure);
         }
       }
       this.applySelections();
@@ -267,7 +267,7 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
 
     // ------------------------------------------------------------------------------ internals
 
-    private readonly onSelect = (event: Event): void => {
+    private readonly onMuscleSelect = (event: Event): void => {
       const detail = (event as CustomEvent<{ kind: string; name: string; figure: number } | null>).detail;
       if (!detail || detail.kind !== 'muscle') return;
       this.addPlotMuscle(detail.name, detail.figure);
@@ -294,18 +294,18 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       layer.setColorMode(this.muscleColor);
       this.applyFilter(layer);
       this.applySelections();
-      const job = this.tracks.get(figure);
+      const job = this.muscleTracks.get(figure);
       if (job) layer.track = job.track;
       else if (this.muscleColor === 'velocity' || this.plot.length > 0) this.ensureTrack(figure);
-      this.emit('musclelayer', { figure: figure.index, mode: layer.client.mode });
+      this.emitMuscleEvent('musclelayer', { figure: figure.index, mode: layer.client.mode });
       this.requestRender();
     }
 
     private applyFilter(layer: MuscleLayer): void {
       const text = this.muscles;
       const selection = parseMuscleSelection(text, layer.system.elements);
-      if (selection.unknown.length > 0 && this.warnedSelection !== text) {
-        this.warnedSelection = text;
+      if (selection.unknown.length > 0 && this.warnedMuscleSelection !== text) {
+        this.warnedMuscleSelection = text;
         console.warn(`sinew-player: muscles="${text}": no muscle named ${selection.unknown.map((t) => `'${t}'`).join(', ')} (ignored)`);
       }
       layer.setFilter(selection.filter);
@@ -327,13 +327,13 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
 
     /** The figure's track job, started now if its layer exists and none runs yet. */
     private ensureTrack(figure: PlayerFigure): MuscleTrackJob | null {
-      const existing = this.tracks.get(figure);
+      const existing = this.muscleTracks.get(figure);
       if (existing) return existing;
       const layer = figure.view ? muscleLayerOf(figure.view.root) : null;
       if (!layer) return null;
       let job: MuscleTrackJob | null = null;
       const emit = (track: MuscleTrack): void =>
-        this.emit('muscletrack', {
+        this.emitMuscleEvent('muscletrack', {
           figure: figure.index,
           framesDone: track.framesDone,
           frameCount: track.frameCount,
@@ -349,7 +349,7 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       });
       // The layer takes velocities from the track wherever it is computed already.
       layer.track = job.track;
-      this.tracks.set(figure, job);
+      this.muscleTracks.set(figure, job);
       job.done.then(
         () => this.requestRender(),
         () => {},
@@ -357,7 +357,7 @@ export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Bas
       return job;
     }
 
-    private emit(type: string, detail: unknown = null): void {
+    private emitMuscleEvent(type: string, detail: unknown = null): void {
       this.dispatchEvent(new CustomEvent(type, { detail, bubbles: true, composed: true }));
     }
   }
