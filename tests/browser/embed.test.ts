@@ -19,15 +19,18 @@ interface EmbedMessage {
 
 /** A parent page with one iframe on `src`, recording every message the iframe sends it. */
 function parentPage(src: string): string {
-  return `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>embed parent</title></head><body>
-<iframe id="frame" src="${src}" width="480" height="320" title="player"></iframe>
+  // The listener is in place before the frame exists, so no early message can be missed.
+  return `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>embed parent</title>
 <script>
   window.__messages = [];
   window.addEventListener('message', (e) => {
-    if (e.source === document.getElementById('frame').contentWindow) window.__messages.push(e.data);
+    const frame = document.getElementById('frame');
+    if (frame && e.source === frame.contentWindow) window.__messages.push(e.data);
   });
   window.send = (m) => document.getElementById('frame').contentWindow.postMessage(m, '*');
-</script></body></html>`;
+</script></head><body>
+<iframe id="frame" src="${src}" width="480" height="320" title="player"></iframe>
+</body></html>`;
 }
 
 async function openParent(src: string): Promise<PageSession> {

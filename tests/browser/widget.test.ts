@@ -85,6 +85,7 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
     await s.page.waitForFunction(() => !(document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).paused);
     await s.page.evaluate(() => window.scrollTo(0, 2500));
     await s.page.waitForFunction(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).paused, null, { timeout: 5000 });
+    await s.page.waitForTimeout(300); // the frame that shows the paused pose may still be on its way
     const off = await s.page.evaluate(async () => {
       const p = document.getElementById('a') as HTMLElementTagNameMap['sinew-player'];
       const t = p.currentTime;
@@ -107,14 +108,15 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
   });
 
   it('a lazy player far down the page fetches nothing and has no WebGL context until it comes near', async () => {
-    const s = await openWidgetPage(`<div style="height: 2400px"></div><sinew-player id="lazy" ${RUN} loading="lazy" autoplay loop></sinew-player>`);
+    const s = await openWidgetPage(`<div style="height: 2400px"></div><sinew-player id="lazy" ${RUN} loading="lazy" poster="favicon.svg" autoplay loop></sinew-player>`);
     await s.page.waitForFunction(() => customElements.get('sinew-player') !== undefined);
     await s.page.waitForTimeout(800); // time enough for any eager fetch to have started
     const before = await s.page.evaluate(() => {
       const p = document.getElementById('lazy') as HTMLElementTagNameMap['sinew-player'];
-      return { active: p.rendererActive, figures: p.figures.length, loading: p.loading };
+      const poster = p.shadowRoot!.querySelector<HTMLImageElement>('img.poster');
+      return { active: p.rendererActive, figures: p.figures.length, loading: p.loading, poster: poster && !poster.hidden ? new URL(poster.src).pathname : null };
     });
-    expect(before).toEqual({ active: false, figures: 0, loading: 'lazy' });
+    expect(before).toEqual({ active: false, figures: 0, loading: 'lazy', poster: '/favicon.svg' });
     const heavy = (u: string) => /clips\/|anatomy\/|muscle-worker|ffmpeg/.test(u);
     expect(s.requests.filter(heavy)).toEqual([]);
     // 2400 px down, 640 px viewport: scrolling to 1600 puts it 160 px below the fold, inside the 200 px margin.
@@ -122,6 +124,9 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
     await waitLoaded(s, 'lazy');
     await s.page.waitForFunction(() => (document.getElementById('lazy') as HTMLElementTagNameMap['sinew-player']).rendererActive);
     expect(s.requests.filter((u) => u.endsWith('/clips/09/09_01.amc'))).toHaveLength(1);
+    // In view and drawn: the poster has made way for the clip.
+    await s.page.evaluate(() => window.scrollTo(0, 2400));
+    await s.page.waitForFunction(() => (document.getElementById('lazy') as HTMLElementTagNameMap['sinew-player']).shadowRoot!.querySelector<HTMLImageElement>('img.poster')!.hidden);
     s.expectClean();
   });
 
