@@ -255,12 +255,13 @@ describe('share links', () => {
         p.capturePixels();
         return Array.from({ length: p.figures[0].boneCount }, (_, b) => p.projectJoint(0, b)!);
       });
-    await other.page.waitForTimeout(800); // the receiving camera's transition
-    const [a, b] = [await project(s.page), await project(other.page)];
-    a.forEach((j, i) => {
-      expect(Math.abs(j.x - b[i].x)).toBeLessThan(1);
-      expect(Math.abs(j.y - b[i].y)).toBeLessThan(1);
-    });
+    const a = await project(s.page);
+    const largestGap = async () => {
+      const b = await project(other.page);
+      return Math.max(...a.map((j, i) => Math.max(Math.abs(j.x - b[i].x), Math.abs(j.y - b[i].y))));
+    };
+    // (Once the receiving camera's transition has run.)
+    await expect.poll(largestGap, { timeout: 10_000, interval: 200 }).toBeLessThan(1);
     s.expectClean();
     other.expectClean();
   });
@@ -454,9 +455,12 @@ describe('share links', () => {
 
   it('?clip=60_01&clip=61_01 loads two figures, with a progress indicator while fetching', async () => {
     const s = await app.open('about:blank');
-    // Hold the second motion back so the indicator can be seen with bytes received.
+    // Hold the second motion back until the indicator was seen with bytes received (no timer: a
+    // busy machine cannot make the window too short).
+    let release: () => void = () => {};
+    const held = new Promise<void>((r) => (release = r));
     await s.page.route('**/clips/61/61_01.amc', async (route) => {
-      await new Promise((r) => setTimeout(r, 1500));
+      await held;
       await route.continue();
     });
     await s.page.goto(`${app.server.url}?clip=60_01&clip=61_01`);
@@ -464,6 +468,7 @@ describe('share links', () => {
     await s.page.waitForFunction(() => /… [1-9][\d.]* (KB|MB)/.test(document.querySelector('#share-progress:not([hidden])')?.textContent ?? ''));
     const label = (await s.page.textContent('#share-progress'))!;
     expect(label).toMatch(/^Loading 60\.asf, 60_01\.amc, 61\.asf, 61_01\.amc… [1-9][\d.]* (KB|MB)$/);
+    release();
     await ready(s.page);
     expect(await s.page.isHidden('#share-progress')).toBe(true);
     const state = await readState(s.page);
