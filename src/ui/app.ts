@@ -12,6 +12,7 @@ import { mountMusclePanel, type MusclePanel } from './muscle-panel';
 import { BUNDLED_CLIPS, DEFAULT_CLIP } from './share-clips';
 import { planDrop } from './drop';
 import { ShareUi } from './share-ui';
+import { mountRecordButton } from './record-button';
 
 /** A skeleton the user dropped and that waits for its motion, or one reused from a loaded figure. */
 interface TextSource {
@@ -70,6 +71,7 @@ export class App {
     this.setupDragAndDrop();
     this.setupSamples();
     this.setupAbout();
+    mountRecordButton(this.player, $('record-button'));
     this.setupKeyboard();
     $('notice').querySelector('.notice-close')!.addEventListener('click', () => this.hideNotice());
     const spread = $('spread') as HTMLInputElement;
