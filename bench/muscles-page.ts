@@ -4,8 +4,12 @@
 //   worker        one frame through the real module Worker: post, evaluate, transfer back, ms
 //   worker rate   frames in flight back to back (the newest-frame queue), ms/frame
 //   upload        main-thread cost of showing a finished frame: attach (no copy) + state colours +
-//                 three.js buffer upload, measured as render time with new buffers minus without,
-//                 on a 1x1 canvas (so rasterisation is negligible), ms/frame
+//                 three.js buffer upload, measured as the time of renderer.render() with new buffers
+//                 minus without, on a 1x1 canvas (so rasterisation is negligible), with gl.finish()
+//                 between frames but outside the timing (the GPU process's own copy is not the page's
+//                 main thread), ms/frame
+//   uploadFinish  the same including gl.finish() (upload until the GPU has the data), ms/frame
+//   track         the whole clip's lengths (1854 frames) through the batch worker, ms in all
 import { PerspectiveCamera, Scene, WebGLRenderer } from 'three';
 import { decodeAnatomyAsset } from '../src/anatomy/asset';
 import { fitAnatomy } from '../src/anatomy/fit';
@@ -16,6 +20,7 @@ import { bindMuscles } from '../src/muscles/anatomy-binding';
 import { createMuscleEvaluator, createMuscleFrame } from '../src/muscles/evaluate';
 import type { MuscleFrame } from '../src/muscles/types';
 import { MuscleLayer } from '../src/render/muscle-layer';
+import { computeMuscleTrack } from '../src/render/muscle-series';
 import { MuscleClient } from '../src/workers/muscle-client';
 
 const median = (xs: number[]): number => [...xs].sort((a, b) => a - b)[xs.length >> 1]!;
@@ -97,22 +102,46 @@ export async function benchMuscles(): Promise<Record<string, number>> {
     layer.attach(pair[i & 1]!, i / 120);
     renderOnce();
   }
+  // Main-thread time of render() (what the page's frame pays), GPU drained outside the timing.
+  const timed = (upload: boolean, round: number): number => {
+    let sum = 0;
+    for (let i = 0; i < 60; i++) {
+      if (upload) layer.attach(pair[i & 1]!, (round * 60 + i) / 120);
+      const t0 = performance.now();
+      renderer.render(scene, camera);
+      sum += performance.now() - t0;
+      gl.finish();
+    }
+    return sum / 60;
+  };
   const withUpload: number[] = [];
   const without: number[] = [];
-  for (let r = 0; r < 5; r++) {
+  const withFinish: number[] = [];
+  const withoutFinish: number[] = [];
+  for (let r = 0; r < 9; r++) {
+    withUpload.push(timed(true, r));
+    without.push(timed(false, r));
     let t0 = performance.now();
     for (let i = 0; i < 60; i++) {
       layer.attach(pair[i & 1]!, (r * 60 + i) / 120);
       renderOnce();
     }
-    withUpload.push((performance.now() - t0) / 60);
+    withFinish.push((performance.now() - t0) / 60);
     t0 = performance.now();
     for (let i = 0; i < 60; i++) renderOnce();
-    without.push((performance.now() - t0) / 60);
+    withoutFinish.push((performance.now() - t0) / 60);
   }
   out.upload = Math.max(0, median(withUpload) - median(without));
+  out.uploadFinish = Math.max(0, median(withFinish) - median(withoutFinish));
   out.render1x1 = median(without);
   layer.dispose();
   renderer.dispose();
+
+  // The whole clip's lengths in the batch worker (what the plot panel waits for).
+  const t0 = performance.now();
+  const job = computeMuscleTrack({ system, place: binding.place, skeleton, motion });
+  await job.done;
+  out.track = performance.now() - t0;
+  out.trackWorker = job.mode === 'worker' ? 1 : 0;
   return out;
 }

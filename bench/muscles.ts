@@ -5,6 +5,8 @@
 //   muscles worker frame (Chromium)  one frame through the module Worker and back (latency)
 //   muscles worker rate (Chromium)   frames back to back through the Worker (throughput)
 //   muscles upload (Chromium)        main-thread cost of showing a finished frame (attach + colours + GL upload)
+//   muscles upload+finish (Chromium) the same until the GPU process has the data (gl.finish)
+//   muscles clip track (Chromium)    the whole clip's lengths (02_05, 1854 frames) in the batch worker
 // Targets (issue 4): < 2 ms per frame in the worker, < 0.5 ms per frame on the main thread.
 //
 //   npm run bench -- --filter muscles     (registered in bench/run.ts), or npx tsx bench/muscles.ts
@@ -78,7 +80,10 @@ export async function muscleBrowserSuite(log: (line: string) => void = () => {})
       { name: 'muscles worker frame (Chromium)', unit: 'ms', value: round3(r.worker!) },
       { name: 'muscles worker rate (Chromium)', unit: 'ms/frame', value: round3(r.workerRate!) },
       { name: 'muscles upload (Chromium)', unit: 'ms/frame', value: round3(r.upload!) },
+      { name: 'muscles upload+finish (Chromium)', unit: 'ms/frame', value: round3(r.uploadFinish!) },
+      { name: 'muscles clip track (Chromium)', unit: 'ms', value: Math.round(r.track!) },
     ];
+    if (r.trackWorker !== 1) throw new Error('the clip track did not run in the worker');
     log(`  (1x1 render without upload: ${r.render1x1!.toFixed(3)} ms) ${JSON.stringify(r)}`);
     return records;
   } finally {

@@ -119,7 +119,7 @@ const FIBRE_STRIPES = 11;
  */
 const SHADE_SPREAD = 0.14;
 /** Share of a belly's length (from a tendon end) that turns pale and tendinous. */
-const APONEUROSIS_SHARE = 0.2;
+const APONEUROSIS_SHARE = 0.3;
 
 /** Landmarks the layer's system will ask its placer for, in order (build the landmark set from these). */
 export function muscleLandmarks(catalogue: unknown, sides?: MuscleSystemOptions['sides']): MuscleLandmark[] {
@@ -219,6 +219,14 @@ export class MuscleLayer implements FigureLayer {
   private syncFrame: MuscleFrame | null = null;
   /** The frame on screen (a client set, or the synchronous frame). */
   private shown: MuscleFrame | null = null;
+  /**
+   * While a filter hides elements: the vertex runs (in floats) of the shown ones, so a frame uploads
+   * only what is drawn. Empty = upload everything. Reused objects (three.js consumes update ranges
+   * per upload; runs never touch, so it never merges them in place).
+   */
+  private readonly uploadRuns: Array<{ start: number; count: number }> = [];
+  /** Every element filtered out: frames are kept but not uploaded. */
+  private nothingVisible = false;
 
   constructor(options: MuscleLayerOptions) {
     this.place = options.place;
@@ -342,6 +350,14 @@ export class MuscleLayer implements FigureLayer {
       this.visible[i] = sideOk && regionOk && (filter.only ? filter.only(e.name) : true) ? 1 : 0;
     });
     this.rebuildGroups();
+    this.rebuildUploadRuns();
+    if (this.shown && !this.nothingVisible) {
+      // Elements shown again have stale GPU copies: send the whole frame once.
+      this.position.clearUpdateRanges();
+      this.normal.clearUpdateRanges();
+      this.position.needsUpdate = true;
+      this.normal.needsUpdate = true;
+    }
   }
 
   /** Whether element e passes the current filter. */
@@ -463,8 +479,8 @@ export class MuscleLayer implements FigureLayer {
     this.shown = frame;
     this.position.array = frame.positions;
     this.normal.array = frame.normals;
-    this.position.needsUpdate = true;
-    this.normal.needsUpdate = true;
+    this.queueUpload(this.position);
+    this.queueUpload(this.normal);
     this.updateVelocity(frame.metrics, time);
     this.recolor(frame.metrics);
     this.mesh.visible = true;
@@ -523,6 +539,38 @@ export class MuscleLayer implements FigureLayer {
       }
     }
     if (changed) this.colorTexture.needsUpdate = true;
+  }
+
+  /** Marks a per-frame attribute for upload: the shown elements' runs, or all of it. No allocation. */
+  private queueUpload(attribute: BufferAttribute): void {
+    if (this.nothingVisible) return;
+    const runs = this.uploadRuns;
+    attribute.updateRanges.length = 0;
+    for (let i = 0; i < runs.length; i++) attribute.updateRanges.push(runs[i]);
+    attribute.needsUpdate = true;
+  }
+
+  private rebuildUploadRuns(): void {
+    const runs = this.uploadRuns;
+    runs.length = 0;
+    const n = this.system.elements.length;
+    this.nothingVisible = this.visible.every((v) => v === 0);
+    if (this.nothingVisible || this.visible.every((v) => v === 1)) return;
+    const { ranges } = this.system.layout;
+    const spans: Array<[number, number]> = [];
+    for (let e = 0; e < n; e++) {
+      if (!this.visible[e]) continue;
+      const o = e * RANGE_STRIDE;
+      spans.push([ranges[o + RG.bellyVertexStart], ranges[o + RG.bellyVertexCount]]);
+      if (ranges[o + RG.tendon0VertexCount] > 0) spans.push([ranges[o + RG.tendon0VertexStart], ranges[o + RG.tendon0VertexCount]]);
+      if (ranges[o + RG.tendon1VertexCount] > 0) spans.push([ranges[o + RG.tendon1VertexStart], ranges[o + RG.tendon1VertexCount]]);
+    }
+    spans.sort((a, b) => a[0] - b[0]);
+    for (const [start, count] of spans) {
+      const last = runs[runs.length - 1];
+      if (last && last.start + last.count === 3 * start) last.count += 3 * count;
+      else runs.push({ start: 3 * start, count: 3 * count });
+    }
   }
 
   /** Draw groups = runs of consecutive visible elements (bellies with material 0, tendons with 1). */

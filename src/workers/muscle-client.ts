@@ -42,6 +42,8 @@ export type MuscleFrameListener = (frame: MuscleFrame, id: number, tag: number) 
 
 type SlotState = 'free' | 'busy' | 'shown';
 
+/** Patience for a new worker's first answer (module load and init included), ms. */
+const FIRST_ANSWER_MS = 15_000;
 /** A watchdog timer this late (ms) found the main thread busy, not the worker dead (see armWatchdog). */
 const WATCHDOG_SLACK_MS = 100;
 
@@ -200,7 +202,9 @@ export class MuscleClient {
       this.inFlightRequest = request;
       this.inFlightTag = tag;
       this.postedAt = now();
-      this.armWatchdog(this.deadAfterMs);
+      // The first answer also waits for the worker to load and take the system: on a loaded machine
+      // that alone can take seconds, and giving up then would put the work on the busier thread.
+      this.armWatchdog(this.answered ? this.deadAfterMs : Math.max(this.deadAfterMs, FIRST_ANSWER_MS));
       const m = this.message;
       m.id = id;
       m.slot = slot;
@@ -232,6 +236,8 @@ export class MuscleClient {
     }, ms);
   }
   private watchdog: ReturnType<typeof setTimeout> | null = null;
+  /** Whether the worker has answered a frame yet. */
+  private answered = false;
 
   private receive(reply: MuscleReply): void {
     if (this.disposed) return;
@@ -239,6 +245,7 @@ export class MuscleClient {
       this.die(`worker failed: ${reply.message}`);
       return;
     }
+    this.answered = true;
     const slot = reply.slot;
     if (slot !== this.inFlight || reply.id !== this.inFlightId) return; // a stale reply after a fallback
     // Re-attach the buffers that came back (same sizes, new ArrayBuffers after the transfer).
