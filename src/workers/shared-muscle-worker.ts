@@ -6,8 +6,10 @@
 //
 // The channel looks like a Worker to the client (MuscleWorkerLike): terminate() closes only that
 // channel; the worker itself ends once no channel is left. If the worker dies, every client hears
-// its error and falls back to the main thread, and the next client starts a fresh worker.
+// its error and falls back to the main thread, and the next client starts a fresh worker. Works
+// from a module on another origin too (see createWorker).
 
+import muscleWorkerUrl from './muscle-worker.ts?worker&url';
 import type { MuscleReply, MuscleRequest } from './muscle-protocol.ts';
 import type { MuscleWorkerLike } from './muscle-client.ts';
 import { DISCONNECT, type MuscleConnectMessage } from './muscle-channel.ts';
@@ -26,8 +28,20 @@ interface Shared {
 
 let shared: Shared | null = null;
 
+/**
+ * The worker from its built URL. Browsers start workers only from the page's own origin; when
+ * sinew-player.js is served from elsewhere (with CORS), a same-origin blob module imports it.
+ */
+function createWorker(): Worker {
+  const url = new URL(muscleWorkerUrl, import.meta.url);
+  const options: WorkerOptions = { type: 'module', name: 'sinew-muscles' };
+  if (typeof location === 'undefined' || url.origin === location.origin) return new Worker(url, options);
+  const bootstrap = new Blob([`import ${JSON.stringify(url.href)};`], { type: 'text/javascript' });
+  return new Worker(URL.createObjectURL(bootstrap), options);
+}
+
 function startWorker(): Shared {
-  const worker = new Worker(new URL('./muscle-worker.ts', import.meta.url), { type: 'module', name: 'sinew-muscles' });
+  const worker = createWorker();
   const state: Shared = { worker, channels: 0, idleTimer: undefined, onError: new Set() };
   worker.addEventListener('error', (event) => {
     if (shared === state) shared = null; // the next client starts a new one

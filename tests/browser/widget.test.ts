@@ -3,6 +3,8 @@
 // off-screen ones; the attributes of issue 6, toBlob, the error message, keyboard and touch, and
 // ffmpeg fetched only once a recording starts.
 
+import { createServer } from 'node:http';
+import type { AddressInfo } from 'node:net';
 import { describe, expect, it } from 'vitest';
 import { useBrowserApp, type PageSession } from './harness';
 
@@ -367,6 +369,44 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
     const muscleWorkers = s.page.workers().filter((w) => /muscle-worker/.test(w.url()));
     expect(muscleWorkers).toHaveLength(1);
     s.expectClean();
+  });
+
+  it('works from another origin: the module, its asset and its worker load on a page elsewhere', async () => {
+    // The page comes from a second server (another port: another origin) and imports the module
+    // from the app's server, which allows local origins by CORS (vite preview's default).
+    const home = app.server.origin;
+    const html = `<!doctype html><html lang="en"><head><meta charset="utf-8"><title>elsewhere</title>
+<script type="module" src="${home}/sinew-player.js"></script></head><body>
+<sinew-player id="a" style="width:400px;height:300px" asf="${home}/clips/02/02.asf" amc="${home}/clips/02/02_01.amc" view="muscles" time="1"></sinew-player></body></html>`;
+    const elsewhere = createServer((_req, res) => res.writeHead(200, { 'content-type': 'text/html' }).end(html));
+    await new Promise<void>((resolve) => elsewhere.listen(0, '127.0.0.1', resolve));
+    const page = `http://127.0.0.1:${(elsewhere.address() as AddressInfo).port}/`;
+    const context = await app.browser.newContext({ viewport: { width: 800, height: 600 } });
+    try {
+      const errors: string[] = [];
+      const tab = await context.newPage();
+      tab.on('console', (m) => m.type() === 'error' && errors.push(m.text()));
+      tab.on('pageerror', (e) => errors.push(e.message));
+      await tab.goto(page);
+      await tab.waitForFunction(() => customElements.get('sinew-player') !== undefined, null, { timeout: 10_000 }).catch(() => {
+        throw new Error(`the module did not load: ${errors.join('; ')}`);
+      });
+      await tab.waitForFunction(
+        () => {
+          const p = document.getElementById('a') as HTMLElementTagNameMap['sinew-player'];
+          return p.figures.length === 1 && (p.muscleState('rectus_femoris_r')?.length ?? 0) > 0;
+        },
+        null,
+        { timeout: 30_000 },
+      );
+      expect(await tab.evaluate(() => (document.getElementById('a') as HTMLElementTagNameMap['sinew-player']).muscleClientMode)).toBe('worker');
+      // The worker started from a same-origin blob that imports the module's worker file.
+      expect(tab.workers().filter((w) => /^blob:/.test(w.url()))).toHaveLength(1);
+      expect(errors).toEqual([]);
+    } finally {
+      await context.close();
+      await new Promise((resolve) => elsewhere.close(resolve));
+    }
   });
 });
 
