@@ -25,6 +25,8 @@
 //             muscletrack, musclelayer — ./features/muscles.ts
 //   notice    notices; event notice (detail {message, code, figure, file, reason}), e.g. a non-CMU
 //             skeleton drawn as sticks in the 'skeleton' view
+//   anatomy   a load() in a view with the anatomical bones fetches their asset alongside the clips
+//             — ./features/anatomy-prefetch.ts
 //   loop range loopRange ([from, to] seconds or null: A-B repeat); event looprangechange
 //   clip data clipData(i) ({asfText, asf, amc, origin}), jointPositions(i, s) — for share links
 //   widget    attributes start, end (the range played), time (first position), alt, poster,
@@ -34,6 +36,7 @@
 //             The whole surface is data in docs/player-api.json (rendered into the README).
 
 import '../render'; // registers the built-in view modes
+import { AnatomyPrefetchFeature } from './features/anatomy-prefetch';
 import { CameraFeature } from './features/camera';
 import { CaptureFeature } from './features/capture';
 import { ClipDataFeature } from './features/clip-data';
@@ -61,7 +64,9 @@ export class SinewPlayer extends WidgetPlotFeature(
           LoopRangeFeature(
             RecordFeature(
               NoticeFeature(
-                MusclesFeature(PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase))))))))),
+                AnatomyPrefetchFeature(
+                  MusclesFeature(PickingFeature(CaptureFeature(KeyboardFeature(ControlsFeature(CameraFeature(ViewFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase))))))))),
+                ),
               ),
             ),
           ),

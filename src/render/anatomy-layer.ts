@@ -69,9 +69,13 @@ export interface BonePick extends BoneInfo {
 // ------------------------------------------------------------------ shared asset, fits, geometry
 
 const assets = new Map<string, Promise<AnatomyAsset>>();
+/** Assets already decoded, by URL: a layer for them is built synchronously (no empty first frame). */
+const decoded = new Map<string, AnatomyAsset>();
+/** The URL the registered bone layer loads (registerAnatomyViews' assetUrl option). */
+let registeredAssetUrl = DEFAULT_ANATOMY_URL;
 
 /** Fetches and decodes the bone asset once per URL (a failed fetch may be retried later). */
-export function loadAnatomyAsset(url: string = DEFAULT_ANATOMY_URL): Promise<AnatomyAsset> {
+export function loadAnatomyAsset(url: string = registeredAssetUrl): Promise<AnatomyAsset> {
   let p = assets.get(url);
   if (!p) {
     p = fetch(url)
@@ -79,11 +83,28 @@ export function loadAnatomyAsset(url: string = DEFAULT_ANATOMY_URL): Promise<Ana
         if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
         return r.arrayBuffer();
       })
-      .then((b) => decodeAnatomyAsset(b, url));
+      .then((b) => {
+        const asset = decodeAnatomyAsset(b, url);
+        decoded.set(url, asset);
+        return asset;
+      });
     assets.set(url, p);
     p.catch(() => assets.delete(url));
   }
   return p;
+}
+
+/** The decoded asset if it has already arrived, else null (never fetches). */
+export function loadedAnatomyAsset(url: string = registeredAssetUrl): AnatomyAsset | null {
+  return decoded.get(url) ?? null;
+}
+
+/**
+ * Start fetching the registered bone asset now (e.g. while a clip downloads, so the bones are there
+ * on its first frame). Failures are left to the layer, which fetches again.
+ */
+export function prefetchAnatomyAsset(): void {
+  loadAnatomyAsset().catch(() => {});
 }
 
 const fits = new WeakMap<Skeleton, WeakMap<AnatomyAsset, AnatomyFit | UnsupportedSkeleton>>();
@@ -264,16 +285,21 @@ export interface AnatomyLayerOptions {
 export function anatomyLayerKind(options: AnatomyLayerOptions = {}): LayerKind {
   return {
     id: ANATOMY_LAYER_ID,
-    async create(ctx) {
-      const asset = await loadAnatomyAsset(options.assetUrl ?? DEFAULT_ANATOMY_URL);
-      const fit = anatomyFitFor(ctx.skeleton, asset);
-      if (!fit.supported) {
-        for (const listener of noticeListeners) listener(fit.reason, ctx);
-        return skeletonLayer.create(ctx);
-      }
-      const layer = new AnatomyBoneLayer(fit, anatomyGeometries(asset), options.tint === false ? undefined : ctx.color);
-      options.onCreate?.(layer, ctx);
-      return layer;
+    create(ctx) {
+      const url = options.assetUrl ?? DEFAULT_ANATOMY_URL;
+      const build = (asset: AnatomyAsset): FigureLayer | Promise<FigureLayer> => {
+        const fit = anatomyFitFor(ctx.skeleton, asset);
+        if (!fit.supported) {
+          for (const listener of noticeListeners) listener(fit.reason, ctx);
+          return skeletonLayer.create(ctx);
+        }
+        const layer = new AnatomyBoneLayer(fit, anatomyGeometries(asset), options.tint === false ? undefined : ctx.color);
+        options.onCreate?.(layer, ctx);
+        return layer;
+      };
+      // Synchronous when the asset is already here, so a new figure is never drawn without its bones.
+      const ready = loadedAnatomyAsset(url);
+      return ready ? build(ready) : loadAnatomyAsset(url).then(build);
     },
   };
 }
@@ -283,6 +309,7 @@ export function anatomyLayerKind(options: AnatomyLayerOptions = {}): LayerKind {
  * lighter stick skeleton (the 'skeleton' layer kind).
  */
 export function registerAnatomyViews(options: AnatomyLayerOptions = {}): void {
+  registeredAssetUrl = options.assetUrl ?? DEFAULT_ANATOMY_URL;
   registerLayer(anatomyLayerKind(options));
   registerViewMode({ id: 'skeleton', label: 'Skeleton', layers: [ANATOMY_LAYER_ID], order: 20 });
   registerViewMode({ id: 'sticks', label: 'Sticks', layers: ['skeleton'], order: 25 });

@@ -18,7 +18,10 @@ registerLayer(skeletonLayer);
 registerViewMode({ id: 'markers', label: 'Markers', layers: ['markers'], order: 10 });
 registerAnatomyViews();
 
-/** The figure's anatomy fit, the same object the bone layer uses (anatomyFitFor caches per skeleton). */
+/**
+ * The figure's anatomy fit, the same object the bone layer uses (anatomyFitFor caches per skeleton),
+ * from the asset the registered bone layer loads.
+ */
 async function sharedFit(ctx: FigureLayerContext): Promise<AnatomyFit> {
   const fit = anatomyFitFor(ctx.skeleton, await loadAnatomyAsset());
   if (!fit.supported) throw new Error(fit.reason);
@@ -38,6 +41,8 @@ export {
   AnatomyBoneLayer,
   anatomyFitFor,
   loadAnatomyAsset,
+  loadedAnatomyAsset,
+  prefetchAnatomyAsset,
   onAnatomyNotice,
   type BoneInfo,
   type BonePick,

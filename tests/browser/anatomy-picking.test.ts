@@ -331,6 +331,47 @@ describe('anatomical bones in the app: hover, click, tap', () => {
   });
 });
 
+describe('anatomical bones from the first frame', () => {
+  it('the bone asset downloads alongside the clip, and a figure loaded once it is here has its bones at once', async () => {
+    const s = await app.open();
+    await waitForPlayer(s.page, undefined, 60_000);
+    await s.page.waitForFunction(() => performance.getEntriesByType('resource').some((e) => e.name.endsWith('sinew-bones.bin')), null, { timeout: 60_000 });
+    const timing = await s.page.evaluate(() => {
+      const entries = performance.getEntriesByType('resource') as PerformanceResourceTiming[];
+      const asset = entries.find((e) => e.name.endsWith('/anatomy/sinew-bones.bin'))!;
+      const amc = entries.find((e) => e.name.endsWith('/clips/60/60_01.amc'))!;
+      return { assetStart: asset.startTime, amcStart: amc.startTime, amcEnd: amc.responseEnd };
+    });
+    // Requested while the motion was still downloading (not after it was parsed and shown).
+    expect(timing.assetStart).toBeLessThan(timing.amcEnd);
+    expect(Math.abs(timing.assetStart - timing.amcStart)).toBeLessThan(timing.amcEnd - timing.amcStart + 50);
+    // With the asset here, the next load builds the bones synchronously: drawn right after load().
+    await s.page.waitForFunction(() => {
+      const p = document.querySelector('sinew-player') as unknown as { playerFigures: Array<{ view: { ready: boolean } | null }> };
+      return p.playerFigures.every((f) => f.view?.ready);
+    });
+    const first = await s.page.evaluate(async () => {
+      const p = document.querySelector('sinew-player')!;
+      await p.load({ asf: 'clips/02/02.asf', amc: 'clips/02/02_01.amc' });
+      const inside = p as unknown as { playerFigures: Array<{ view: { ready: boolean; activeLayers(): Array<{ id: string; layer: { meshes?: unknown[] } }> } }> };
+      const view = inside.playerFigures[0]!.view;
+      const layer = view.activeLayers().find((l) => l.id === 'anatomy-bones');
+      p.pause();
+      const d = p.capturePixels()!.data;
+      let ivory = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        const r = d[i]!, g = d[i + 1]!, b = d[i + 2]!;
+        if (r > 100 && r >= b && b / r > 0.72 && g / r > 0.85) ivory++;
+      }
+      return { ready: view.ready, meshes: layer?.layer.meshes?.length ?? 0, ivory };
+    });
+    expect(first.ready).toBe(true);
+    expect(first.meshes).toBe(128);
+    expect(first.ivory).toBeGreaterThan(1000);
+    s.expectClean();
+  });
+});
+
 describe('anatomical credits in the app', () => {
   it("the about box shows every credit line the bone asset carries (title, licence, credit), as text", async () => {
     const { header } = decodeAnatomyHeader(new Uint8Array(readFileSync(join(REPO_ROOT, 'public/anatomy/sinew-bones.bin'))));

@@ -1,0 +1,23 @@
+// Anatomy prefetch: when a load() starts in a view that draws the anatomical bones, fetch the bone
+// asset alongside the clips, so the figures have their bones on their first frame (the bone layer is
+// built synchronously once the asset is here) instead of an empty stage until it arrives. Views
+// without bones fetch nothing, and neither does a lazy player that has not loaded yet.
+
+import { ANATOMY_LAYER_ID, getViewMode, prefetchAnatomyAsset } from '../../render';
+import type { ClipInput } from '../clip';
+import type { FigureInfo } from '../figures';
+import type { LoadingApi, LoadOptions } from './loading';
+import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
+import type { ViewApi } from './view';
+
+type Needs = SinewPlayerBase & LoadingApi & ViewApi;
+
+export function AnatomyPrefetchFeature<T extends PlayerConstructor<Needs>>(Base: T) {
+  abstract class AnatomyPrefetch extends Base {
+    override load(input: ClipInput | ClipInput[], options?: LoadOptions): Promise<FigureInfo[]> {
+      if (getViewMode(this.viewMode)?.layers.includes(ANATOMY_LAYER_ID)) prefetchAnatomyAsset();
+      return super.load(input, options);
+    }
+  }
+  return AnatomyPrefetch;
+}
