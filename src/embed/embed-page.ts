@@ -24,7 +24,7 @@
 import './sinew-player';
 import type { SinewPlayer } from './sinew-player';
 import type { FigureInfo, SinewErrorDetail } from './sinew-player';
-import { applyShareUrl, bindShareState, type ShareApplyError } from '../ui/share-apply';
+import { applyShareUrl, bindShareState, type ShareApplyError, type ShareLoadProgress } from '../ui/share-apply';
 import { BUNDLED_CLIPS, DEFAULT_CLIP } from '../ui/share-clips';
 import { parseShareUrl } from '../ui/share-state';
 
@@ -64,7 +64,8 @@ function figureSummary(f: FigureInfo) {
 function start(): void {
   const player = document.querySelector<SinewPlayer>('sinew-player');
   const problems = document.getElementById('problems');
-  if (!player || !problems) throw new Error('embed.html needs a <sinew-player> and #problems');
+  const status = document.getElementById('status');
+  if (!player || !problems || !status) throw new Error('embed.html needs a <sinew-player>, #problems and #status');
   const allowed = parentOrigin(location.href);
   const parent = window.parent !== window ? window.parent : null;
 
@@ -114,10 +115,17 @@ function start(): void {
   // The default clip only for a bare embed.html: a link whose clip fails says so instead of showing another.
   const namesClips = parseShareUrl(location.href).sources.length > 0;
   const fallback = namesClips ? null : [{ asf: BUNDLED_CLIPS[DEFAULT_CLIP].asf, amc: BUNDLED_CLIPS[DEFAULT_CLIP].amc }];
-  void applyShareUrl(player, location.href, { fallback }).then((result) => {
+  /** Hosted files can be large: say what is downloading, and how far it got. */
+  const onProgress = (p: ShareLoadProgress): void => {
+    const percent = p.total ? ` ${Math.floor((100 * p.loaded) / p.total)} %` : ` ${(p.loaded / 1e6).toFixed(1)} MB`;
+    status.textContent = `Loading ${p.files.join(', ')}…${percent}`;
+    status.hidden = false;
+  };
+  void applyShareUrl(player, location.href, { fallback, onProgress }).then((result) => {
+    status.hidden = true;
     showProblems(result.errors);
     // A fragment edited from outside (iframe.src = '...#t=2') is applied without a reload.
-    bindShareState(player, history, location, { onHashApplied: (r) => showProblems(r.errors) });
+    bindShareState(player, history, location, { onHashApplied: (r) => showProblems(r.errors), onProgress });
   });
 }
 
