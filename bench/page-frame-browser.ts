@@ -8,7 +8,8 @@
 //                  GPU process (gl.finish() returns before SwiftShader has drawn: measured 17 ms with
 //                  finish() against 2.3 s with readPixels for the same frames), so the (software)
 //                  rasterisation is in the figure rather than queued behind it
-// The medians over rounds are returned in ms/frame.
+//   pick           one hover pick (player.pickAt: a raycast of the pickable layers of both figures)
+// The medians over rounds are returned in ms/frame (pick: ms per call).
 import '../src/embed/sinew-player';
 import type { SinewPlayer } from '../src/embed/sinew-player';
 import type { Stage } from '../src/render';
@@ -24,7 +25,7 @@ const median = (xs: number[]): number => [...xs].sort((a, b) => a - b)[xs.length
 const nextFrame = (): Promise<void> => new Promise((r) => requestAnimationFrame(() => r()));
 
 export interface PageFrameResult {
-  [mode: string]: { update: number; render: number; frames: number };
+  [mode: string]: { update: number; render: number; pick: number; frames: number };
 }
 
 export async function benchPageFrame(modes: readonly string[] = ['sticks', 'skeleton']): Promise<PageFrameResult> {
@@ -84,7 +85,16 @@ export async function benchPageFrame(modes: readonly string[] = ['sticks', 'skel
       for (let i = 0; i < 8; i++) drawn();
       render.push((performance.now() - s) / 8);
     }
-    out[mode] = { update: median(update), render: median(render), frames: 5 * 480 + 5 * 8 };
+    // hover: one pickAt() (raycast of every pickable layer of both figures) at points across the
+    // middle of the view, where the figures are
+    const box = player.getBoundingClientRect();
+    const picks: number[] = [];
+    for (let r = 0; r < 5; r++) {
+      const s = performance.now();
+      for (let i = 0; i < 100; i++) player.pickAt(box.left + box.width * (0.3 + 0.004 * i), box.top + box.height * (0.25 + 0.005 * i));
+      picks.push((performance.now() - s) / 100);
+    }
+    out[mode] = { update: median(update), render: median(render), pick: median(picks), frames: 5 * 480 + 5 * 8 };
   }
   player.remove();
   return out;
