@@ -4,6 +4,7 @@
 // filter leaves shown.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import type { BufferAttribute } from 'three';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { decodeAnatomyAsset } from '../../src/anatomy/asset.ts';
 import { fitAnatomy } from '../../src/anatomy/fit.ts';
@@ -181,7 +182,7 @@ describe('muscle layer uploads', () => {
     const rest = restPose(skeleton, createPose(skeleton, 'meters'));
     const layer = new MuscleLayer({ catalogue, system: binding.system, place: binding.place, rest, client: { worker: false } });
     const pose = createPose(skeleton, 'meters');
-    const position = layer.mesh.geometry.getAttribute('position');
+    const position = layer.mesh.geometry.getAttribute('position') as BufferAttribute;
     computePose(skeleton, motion, 60, pose);
     layer.update(pose, 0.5);
     expect(position.updateRanges).toHaveLength(0); // everything shown: the whole buffer
