@@ -665,13 +665,16 @@ vec3 belly = vMuscleColor.rgb * (1.0 - muscleDetail * 0.3 * fibre * fibre);
 // Where a belly runs into its tendon it turns pale (aponeurosis).
 float aponeurosis = muscleDetail * smoothstep(0.0, 1.0, vMuscleFibre.z) * 0.8;
 diffuseColor.rgb *= mix(belly, vec3(${glsl(tendon[0])}, ${glsl(tendon[1])}, ${glsl(tendon[2])}), aponeurosis);
-// Highlight: lighter and warm-glowing.
-diffuseColor.rgb = mix(diffuseColor.rgb, vec3(1.0, 0.78, 0.42), 0.35 * vMuscleColor.a);`,
+// Highlight, anatomical look: lighter and warmer. On a state scale the body keeps its colour (it is
+// the value) and only the rim glows, below.
+diffuseColor.rgb = mix(diffuseColor.rgb, vec3(1.0, 0.78, 0.42), 0.35 * vMuscleColor.a * muscleDetail);`,
       )
       .replace(
         '#include <emissivemap_fragment>',
         `#include <emissivemap_fragment>
-totalEmissiveRadiance += vec3(0.55, 0.32, 0.08) * vMuscleColor.a;`,
+// A glowing rim (view-facing Fresnel term) outlines highlighted muscles in every colour mode.
+float muscleRim = 1.0 - saturate(dot(normal, normalize(vViewPosition)));
+totalEmissiveRadiance += vMuscleColor.a * (vec3(0.55, 0.32, 0.08) * muscleDetail + vec3(1.0, 0.85, 0.55) * muscleRim * muscleRim);`,
       );
   };
   material.customProgramCacheKey = () => `sinew-muscle-${n}`;
