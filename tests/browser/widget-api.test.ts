@@ -91,7 +91,8 @@ describe('<sinew-player> fires every event of docs/player-api.json', () => {
         p.setCameraPreset('top', { instant: true });
         p.seek(0.3);
         p.play();
-        await new Promise((r) => setTimeout(r, 400)); // plays to 0.5 and ends there (no loop)
+        // Plays to 0.5 and ends there (no loop); frames may be slow in software WebGL.
+        for (let i = 0; i < 100 && !p.paused; i++) await new Promise((r) => setTimeout(r, 50));
         p.pause();
         p.view = 'skeleton';
         p.loopRange = null;

@@ -12,7 +12,7 @@ describe('dist/examples/index.html', () => {
     const s = await app.open('examples/index.html', { viewport: { width: 1100, height: 760 } });
     await s.page.waitForFunction(() => {
       const players = Array.from(document.querySelectorAll('sinew-player'));
-      return players.length === 3 && players.every((p) => p.figures.length === 1 && !p.paused && p.framesRendered > 2);
+      return players.length === 3 && players.every((p) => p.figures?.length === 1 && !p.paused && p.framesRendered > 2);
     }, null, { timeout: 60_000 });
     const state = await s.page.evaluate(() =>
       Array.from(document.querySelectorAll('sinew-player')).map((p) => {

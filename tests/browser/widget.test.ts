@@ -42,7 +42,8 @@ function events(s: PageSession, id: string): Promise<Record<string, number>> {
 }
 
 async function waitLoaded(s: PageSession, id: string, timeout = 30_000): Promise<void> {
-  await s.page.waitForFunction((id) => (document.getElementById(id) as HTMLElementTagNameMap['sinew-player']).figures.length > 0, id, { timeout });
+  // `figures` is undefined until the module has defined the element.
+  await s.page.waitForFunction((id) => ((document.getElementById(id) as HTMLElementTagNameMap['sinew-player']).figures?.length ?? 0) > 0, id, { timeout });
 }
 
 const WALK = 'asf="clips/02/02.asf" amc="clips/02/02_01.amc"';
@@ -351,7 +352,7 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
       () =>
         ['a', 'b'].every((id) => {
           const p = document.getElementById(id) as HTMLElementTagNameMap['sinew-player'];
-          return p.muscleClientMode === 'worker' && (p.muscleState('rectus_femoris_r')?.length ?? 0) > 0;
+          return p.muscleClientMode === 'worker' && (p.muscleState?.('rectus_femoris_r')?.length ?? 0) > 0; // undefined until defined
         }),
       null,
       { timeout: 30_000 },
