@@ -8,6 +8,8 @@
 //                  GPU process (gl.finish() returns before SwiftShader has drawn: measured 17 ms with
 //                  finish() against 2.3 s with readPixels for the same frames), so the (software)
 //                  rasterisation is in the figure rather than queued behind it
+//   submit         the main thread's part of drawing: stage.render() alone (three.js traversal, culling,
+//                  uniforms, draw calls), what a page with a real GPU pays per frame
 //   pick           one hover pick (player.pickAt: a raycast of the pickable layers of both figures)
 // The medians over rounds are returned in ms/frame (pick: ms per call).
 import '../src/embed/sinew-player';
@@ -25,7 +27,7 @@ const median = (xs: number[]): number => [...xs].sort((a, b) => a - b)[xs.length
 const nextFrame = (): Promise<void> => new Promise((r) => requestAnimationFrame(() => r()));
 
 export interface PageFrameResult {
-  [mode: string]: { update: number; render: number; pick: number; frames: number };
+  [mode: string]: { update: number; render: number; submit: number; pick: number; frames: number };
 }
 
 export async function benchPageFrame(modes: readonly string[] = ['sticks', 'skeleton']): Promise<PageFrameResult> {
@@ -80,10 +82,19 @@ export async function benchPageFrame(modes: readonly string[] = ['sticks', 'skel
     };
     for (let i = 0; i < 3; i++) drawn();
     const render: number[] = [];
+    const submit: number[] = [];
     for (let r = 0; r < 5; r++) {
       const s = performance.now();
-      for (let i = 0; i < 8; i++) drawn();
+      let js = 0;
+      for (let i = 0; i < 8; i++) {
+        step();
+        const a = performance.now();
+        stage.render();
+        js += performance.now() - a;
+        gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+      }
       render.push((performance.now() - s) / 8);
+      submit.push(js / 8);
     }
     // hover: one pickAt() (raycast of every pickable layer of both figures) at points across the
     // middle of the view, where the figures are
@@ -94,7 +105,7 @@ export async function benchPageFrame(modes: readonly string[] = ['sticks', 'skel
       for (let i = 0; i < 100; i++) player.pickAt(box.left + box.width * (0.3 + 0.004 * i), box.top + box.height * (0.25 + 0.005 * i));
       picks.push((performance.now() - s) / 100);
     }
-    out[mode] = { update: median(update), render: median(render), pick: median(picks), frames: 5 * 480 + 5 * 8 };
+    out[mode] = { update: median(update), render: median(render), submit: median(submit), pick: median(picks), frames: 5 * 480 + 5 * 8 };
   }
   player.remove();
   return out;

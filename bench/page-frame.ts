@@ -4,6 +4,8 @@
 //   frame update 2 skeletons (skeleton)          the same with the anatomical bones (256 meshes, spine blend)
 //   frame update+render 2 skeletons (sticks)     plus drawing a 960x540 frame (SwiftShader here: software)
 //   frame update+render 2 skeletons (skeleton)
+//   frame render submit 2 skeletons (sticks)     the main thread's part of drawing (stage.render() alone)
+//   frame render submit 2 skeletons (skeleton)
 //   hover pick 2 skeletons (skeleton)            one player.pickAt() over the figures (raycast of 256 bone meshes), ms
 // All ms/frame (medians). The page side is bench/page-frame-browser.ts.
 //
@@ -32,7 +34,7 @@ export async function pageFrameSuite(log: (line: string) => void = () => {}): Pr
     // A string, not a function: the page must not see the Node loader's helper names.
     const r = (await page.evaluate("import('/bench/page-frame-browser.ts').then((m) => m.benchPageFrame(['sticks', 'skeleton']))")) as Record<
       string,
-      { update: number; render: number; pick: number }
+      { update: number; render: number; submit: number; pick: number }
     >;
     if (errors.length) throw new Error(`page errors: ${errors.join('; ')}`);
     log(`  ${JSON.stringify(r)}`);
@@ -42,6 +44,9 @@ export async function pageFrameSuite(log: (line: string) => void = () => {}): Pr
     }
     for (const mode of ['sticks', 'skeleton']) {
       records.push({ name: `frame update+render 2 skeletons (${mode})`, unit: 'ms/frame', value: round3(r[mode]!.render) });
+    }
+    for (const mode of ['sticks', 'skeleton']) {
+      records.push({ name: `frame render submit 2 skeletons (${mode})`, unit: 'ms/frame', value: round3(r[mode]!.submit) });
     }
     records.push({ name: 'hover pick 2 skeletons (skeleton)', unit: 'ms', value: round3(r.skeleton!.pick) });
     return records;

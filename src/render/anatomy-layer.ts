@@ -4,13 +4,17 @@
 // One three.js Mesh per bone (128 per figure): each is a raycast target carrying
 // userData { mesh, label, asfBone, segment, side } so the UI can label, highlight and inspect a bone;
 // their matrices are written from the anatomy pose (matrixAutoUpdate off), nothing is allocated per
-// frame. Geometries are decoded once per page and shared by all figures (never disposed by a layer).
+// frame. Those meshes are not drawn themselves: two BatchedMeshes per figure (watertight bones front
+// faces only, bones with holes both faces) draw all of them in one call each, with the same matrices
+// and a per-bone colour (tint, highlight): 5 draw calls instead of 257 per figure and pass, which
+// halves the main thread's share of a rendered frame (bench: frame render submit 2 skeletons). Geometries are decoded once per page and shared by all figures (never disposed by a layer).
 // Skeletons without the CMU bone names get the stick skeleton instead, and the reason goes to the
 // notice listeners (onAnatomyNotice), so the UI can say why.
 //
 // Units: metres, like every Pose the player passes.
 
 import {
+  BatchedMesh,
   BufferAttribute,
   BufferGeometry,
   Color,
@@ -173,12 +177,17 @@ export function onAnatomyNotice(listener: NoticeListener): () => void {
 
 // -------------------------------------------------------------------------------------- layer
 
+/** The bone colour, a little toward `tint` (tells figures apart). */
+export function boneColor(tint?: Color, target = new Color()): Color {
+  target.set(BONE_COLOR);
+  if (tint) target.lerp(tint, 0.12);
+  return target;
+}
+
 /** A bone-like material: ivory, rough, with a soft warm sheen that reads as a little translucent. */
 export function createBoneMaterial(tint?: Color): MeshPhysicalMaterial {
-  const color = new Color(BONE_COLOR);
-  if (tint) color.lerp(tint, 0.12);
   return new MeshPhysicalMaterial({
-    color,
+    color: boneColor(tint),
     roughness: 0.62,
     metalness: 0,
     sheen: 0.6,
@@ -207,6 +216,14 @@ export class AnatomyBoneLayer implements FigureLayer {
   private readonly materials: [MeshPhysicalMaterial, MeshPhysicalMaterial];
   private readonly highlightMaterials: [MeshPhysicalMaterial, MeshPhysicalMaterial];
   private highlighted = -1;
+  /** What is drawn: [open, closed] batches (null when a side has no mesh), white materials. */
+  readonly batches: [BatchedMesh | null, BatchedMesh | null];
+  private readonly drawMaterials: MeshPhysicalMaterial[] = [];
+  /** Per mesh: its batch (0 open, 1 closed) and its instance id there. */
+  private readonly batchOf: Uint8Array;
+  private readonly instanceOf: Int32Array;
+  private readonly baseColor: Color;
+  private readonly highlightColor = new Color(HIGHLIGHT_COLOR);
 
   constructor(
     readonly fit: AnatomyFit,
@@ -222,16 +239,63 @@ export class AnatomyBoneLayer implements FigureLayer {
     this.materials = [material, frontSided(material)];
     this.highlightMaterials = [highlight, frontSided(highlight)];
     this.apose = createAnatomyPose(fit);
+    const count = fit.header.meshes.length;
+    this.batchOf = new Uint8Array(count);
+    this.instanceOf = new Int32Array(count);
+    this.baseColor = boneColor(tint);
     fit.header.meshes.forEach((m, i) => {
-      const mesh = new Mesh(geometry[i], this.materials[geometry[i]!.userData.closed ? 1 : 0]);
+      const closed = geometry[i]!.userData.closed ? 1 : 0;
+      this.batchOf[i] = closed;
+      const mesh = new Mesh(geometry[i], this.materials[closed]);
       mesh.name = m.name;
       mesh.matrixAutoUpdate = false;
+      mesh.visible = false; // drawn by its batch; kept for picking (raycasts ignore visibility)
       const info: BoneInfo = { mesh: m.name, label: m.label, asfBone: fit.meshBoneName[i]!, segment: m.segment, side: m.side, index: i };
       mesh.userData = info;
-      mesh.castShadow = true;
       this.meshes.push(mesh);
       this.object.add(mesh);
     });
+    this.batches = [this.buildBatch(0, geometry), this.buildBatch(1, geometry)];
+  }
+
+  /** Where bone mesh `i` is drawn: its batch and its instance id there. */
+  drawSlot(i: number): { batch: BatchedMesh; instance: number } {
+    return { batch: this.batches[this.batchOf[i]!]!, instance: this.instanceOf[i]! };
+  }
+
+  private buildBatch(closed: 0 | 1, geometry: readonly BufferGeometry[]): BatchedMesh | null {
+    let instances = 0;
+    let vertices = 0;
+    let indices = 0;
+    for (let i = 0; i < this.meshes.length; i++) {
+      if (this.batchOf[i] !== closed) continue;
+      instances++;
+      vertices += geometry[i]!.getAttribute('position').count;
+      indices += geometry[i]!.getIndex()!.count;
+    }
+    if (instances === 0) return null;
+    // White: the per-instance colour is the bone's (batching multiplies the two).
+    const material = closed ? frontSided(createBoneMaterial()) : createBoneMaterial();
+    material.color.set('#ffffff');
+    this.drawMaterials.push(material);
+    const batch = new BatchedMesh(instances, vertices, indices, material);
+    batch.name = closed ? 'anatomy-bones-closed' : 'anatomy-bones-open';
+    batch.matrixAutoUpdate = false;
+    batch.castShadow = true;
+    // Its bounding volume is not kept up to date as the bones move: cull per bone instead.
+    batch.frustumCulled = false;
+    batch.perObjectFrustumCulled = true;
+    batch.sortObjects = false;
+    // Picking goes through the per-bone meshes (they carry the names).
+    batch.raycast = () => {};
+    for (let i = 0; i < this.meshes.length; i++) {
+      if (this.batchOf[i] !== closed) continue;
+      const id = batch.addInstance(batch.addGeometry(geometry[i]!));
+      this.instanceOf[i] = id;
+      batch.setColorAt(id, this.baseColor);
+    }
+    this.object.add(batch);
+    return batch;
   }
 
   update(pose: Pose): void {
@@ -241,6 +305,7 @@ export class AnatomyBoneLayer implements FigureLayer {
       const mesh = this.meshes[i]!;
       mesh.matrix.fromArray(w, 16 * i);
       mesh.matrixWorldNeedsUpdate = true;
+      this.batches[this.batchOf[i]!]!.setMatrixAt(this.instanceOf[i]!, mesh.matrix);
     }
   }
 
@@ -248,10 +313,17 @@ export class AnatomyBoneLayer implements FigureLayer {
   highlight(mesh: string | number | null): void {
     const i = mesh === null ? -1 : typeof mesh === 'number' ? mesh : (this.fit.asset.meshIndex.get(mesh) ?? -1);
     if (i === this.highlighted) return;
-    const closed = (k: number): 0 | 1 => (this.meshes[k]!.geometry.userData.closed ? 1 : 0);
-    if (this.highlighted >= 0) this.meshes[this.highlighted]!.material = this.materials[closed(this.highlighted)];
+    const closed = (k: number): 0 | 1 => (this.batchOf[k] ? 1 : 0);
+    const paint = (k: number, color: Color) => this.batches[closed(k)]!.setColorAt(this.instanceOf[k]!, color);
+    if (this.highlighted >= 0) {
+      this.meshes[this.highlighted]!.material = this.materials[closed(this.highlighted)];
+      paint(this.highlighted, this.baseColor);
+    }
     this.highlighted = i;
-    if (i >= 0) this.meshes[i]!.material = this.highlightMaterials[closed(i)];
+    if (i >= 0) {
+      this.meshes[i]!.material = this.highlightMaterials[closed(i)];
+      paint(i, this.highlightColor);
+    }
   }
 
   get highlightedBone(): BoneInfo | null {
@@ -269,7 +341,8 @@ export class AnatomyBoneLayer implements FigureLayer {
 
   dispose(): void {
     // Geometries are shared per page (anatomyGeometries); only the materials are this layer's.
-    for (const m of [...this.materials, ...this.highlightMaterials]) m.dispose();
+    for (const m of [...this.materials, ...this.highlightMaterials, ...this.drawMaterials]) m.dispose();
+    for (const b of this.batches) b?.dispose(); // the batches' own copies of the geometry
   }
 }
 

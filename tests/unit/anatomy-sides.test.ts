@@ -1,12 +1,14 @@
-// Which bone meshes draw both faces: only those with holes (open edges), since a back face of a
-// watertight mesh is never visible and, drawn, shows through thin edges as speckles.
+// How the bone layer draws: meshes with holes (open edges) both faces, watertight ones front faces
+// only (a back face of a watertight mesh is never visible and, drawn, shows through thin edges as
+// speckles); all bones of a side in one BatchedMesh with the per-bone meshes' matrices and colours.
 import { readFileSync } from 'node:fs';
-import { Color, DoubleSide, FrontSide, type Material } from 'three';
+import { Color, DoubleSide, FrontSide, Matrix4, type Material } from 'three';
 import { describe, expect, it } from 'vitest';
 import { decodeAnatomyAsset } from '../../src/anatomy/asset.ts';
 import { fitAnatomy } from '../../src/anatomy/fit.ts';
 import { parseAsf } from '../../src/formats/index.ts';
-import { buildSkeleton } from '../../src/kinematics/index.ts';
+import { parseAmc } from '../../src/formats/index.ts';
+import { buildSkeleton, computePose, createPose } from '../../src/kinematics/index.ts';
 import { AnatomyBoneLayer, anatomyGeometries, isClosedSurface } from '../../src/render/anatomy-layer.ts';
 
 const asset = decodeAnatomyAsset(readFileSync(new URL('../../public/anatomy/sinew-bones.bin', import.meta.url)));
@@ -41,6 +43,48 @@ describe('closed and open bone meshes', () => {
     layer.highlight('skull');
     expect(side('skull')).toBe(DoubleSide);
     expect(side('femur_r')).toBe(FrontSide);
+    layer.dispose();
+  });
+
+  it("draws through two batches that carry each bone mesh's matrix and colour; the per-bone meshes are not drawn", () => {
+    const asf = parseAsf(readFileSync('tests/fixtures/cmu/02/02.asf', 'utf8'), '02.asf');
+    const skeleton = buildSkeleton(asf);
+    const fit = fitAnatomy(skeleton, asset, 'meters');
+    if (!fit.supported) throw new Error(fit.reason);
+    const tint = new Color('#5ab0e9');
+    const layer = new AnatomyBoneLayer(fit, anatomyGeometries(asset), tint);
+    const [open, closed] = layer.batches;
+    expect(open!.instanceCount + closed!.instanceCount).toBe(128);
+    expect(closed!.instanceCount).toBe(85);
+    expect((closed!.material as Material).side).toBe(FrontSide);
+    expect((open!.material as Material).side).toBe(DoubleSide);
+    expect(layer.meshes.every((m) => !m.visible)).toBe(true);
+    const pose = createPose(skeleton, 'meters');
+    computePose(skeleton, parseAmc(readFileSync('tests/fixtures/cmu/02/02_01.amc', 'utf8'), asf, '02_01.amc'), 200, pose);
+    layer.update(pose);
+    // Every bone mesh is one instance of one batch, with the mesh's matrix and the tinted ivory.
+    const m = new Matrix4();
+    const c = new Color();
+    const ivory = new Color('#e8dcc2').lerp(tint, 0.12);
+    const slots = new Set<string>();
+    layer.meshes.forEach((mesh, i) => {
+      const { batch, instance } = layer.drawSlot(i);
+      expect(batch).toBe(mesh.geometry.userData.closed ? closed : open);
+      slots.add(`${batch.name}:${instance}`);
+      expect(batch.getMatrixAt(instance, m).equals(mesh.matrix)).toBe(true);
+      expect(batch.getColorAt(instance, c).getHex()).toBe(ivory.getHex());
+    });
+    expect(slots.size).toBe(128);
+    // Highlight recolours that instance only, and puts it back.
+    const colourOf = (name: string): number => {
+      const { batch, instance } = layer.drawSlot(layer.meshes.findIndex((x) => x.name === name));
+      return batch.getColorAt(instance, c).getHex();
+    };
+    layer.highlight('femur_r');
+    expect(colourOf('femur_r')).toBe(new Color('#ffb347').getHex());
+    expect(colourOf('femur_l')).toBe(ivory.getHex());
+    layer.highlight(null);
+    expect(colourOf('femur_r')).toBe(ivory.getHex());
     layer.dispose();
   });
 });
