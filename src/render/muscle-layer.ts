@@ -79,7 +79,10 @@ export interface MusclePick {
   element: number;
   /** Output name with side, e.g. biceps_brachii_long_r (what highlight() takes). */
   name: string;
-  /** Tooltip text: the human name and the current length, e.g. "Biceps brachii, long head (right) · 31.4 cm". */
+  /**
+   * Tooltip text: the human name and the current path length, e.g. "Biceps brachii, long head
+   * (right) · 31.4 cm" (", tendon" after the name when the ray hit one of its cords).
+   */
   label: string;
   /** The human name alone: "Biceps brachii, long head (right)". */
   title: string;
@@ -441,11 +444,12 @@ export class MuscleLayer implements FigureLayer {
       const info = this.system.elements[e];
       const length = m[e * METRIC_STRIDE + MX.pathLength];
       const title = muscleLabel(info);
+      const tendon = hit.faceIndex * 3 >= this.system.layout.muscleIndexCount;
       return {
         kind: 'muscle',
         element: e,
         name: info.name,
-        label: `${title} · ${(length * 100).toFixed(1)} cm`,
+        label: `${title}${tendon ? ', tendon' : ''} · ${(length * 100).toFixed(1)} cm`,
         title,
         muscle: info.muscle,
         side: info.side,
@@ -453,7 +457,7 @@ export class MuscleLayer implements FigureLayer {
         length,
         strain: m[e * METRIC_STRIDE + MX.strain],
         restLength: this.restLength(e),
-        tendon: hit.faceIndex * 3 >= this.system.layout.muscleIndexCount,
+        tendon,
         point: hit.point,
         distance: hit.distance,
       };
