@@ -284,36 +284,40 @@ describe('anatomical bones in the app: hover, click, tap', () => {
     expect(events[0]!.message).toContain('not a CMU skeleton');
     expect(events[0]!.reason).toContain('missing bones');
     expect(await s.page.evaluate(() => document.querySelector('sinew-player')!.notices.length)).toBe(1);
-    // Look at the 35 cm synthetic figure from close by, once the camera's own framing after the load is done.
-    await s.page.waitForTimeout(1500);
-    await s.page.evaluate(() => {
-      const p = document.querySelector('sinew-player')! as unknown as { pause(): void; cameraOrbit: unknown; playerFigures: Array<{ extent: { min: number[]; max: number[] } }> };
-      p.pause();
-      const e = p.playerFigures[0]!.extent;
-      const target = [0, 1, 2].map((a) => (e.min[a]! + e.max[a]!) / 2);
-      p.cameraOrbit = { azimuthDeg: 20, elevationDeg: 10, distance: 0.9, target };
-    });
-    await s.page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    // Look at the 35 cm synthetic figure from close by. The camera frames a new clip with a timed
+    // transition (slow under software rendering): set the orbit and read the pixels until it holds.
+    const look = () =>
+      s.page.evaluate(() => {
+        const p = document.querySelector('sinew-player')! as unknown as {
+          viewMode: string;
+          pause(): void;
+          cameraOrbit: unknown;
+          playerFigures: Array<{
+            extent: { min: number[]; max: number[] };
+            view: { activeLayers(): Array<{ id: string; layer: { object: { name: string; visible: boolean } } }> };
+          }>;
+          capturePixels(): { data: Uint8Array };
+        };
+        p.pause();
+        const e = p.playerFigures[0]!.extent;
+        const target = [0, 1, 2].map((a) => (e.min[a]! + e.max[a]!) / 2);
+        p.cameraOrbit = { azimuthDeg: 20, elevationDeg: 10, distance: 0.9, target };
+        const layers = p.playerFigures[0]!.view.activeLayers().map((l) => ({ id: l.id, object: l.layer.object.name, visible: l.layer.object.visible }));
+        const d = p.capturePixels().data;
+        let amber = 0;
+        let ivory = 0;
+        for (let i = 0; i < d.length; i += 4) {
+          const r = d[i]!, g = d[i + 1]!, b = d[i + 2]!;
+          if (r > 90 && b / r < 0.5 && g / r > 0.55) amber++;
+          if (r > 100 && r >= b && b / r > 0.72 && g / r > 0.85) ivory++;
+        }
+        return { view: p.viewMode, layers, amber, ivory, orbit: p.cameraOrbit };
+      });
+    let drawn = await look();
+    await expect
+      .poll(async () => (drawn = await look()).amber, { timeout: 20_000, interval: 500 })
+      .toBeGreaterThan(300);
     // Still in the 'skeleton' view; what is drawn is the stick layer (no bone meshes) in the figure's colour.
-    const drawn = await s.page.evaluate(() => {
-      const p = document.querySelector('sinew-player')! as unknown as {
-        viewMode: string;
-        playerFigures: Array<{ view: { activeLayers(): Array<{ id: string; layer: { object: { name: string; visible: boolean } } }> } }>;
-        cameraOrbit: unknown;
-        capturePixels(): { data: Uint8Array };
-        pause(): void;
-      };
-      const layers = p.playerFigures[0]!.view.activeLayers().map((l) => ({ id: l.id, object: l.layer.object.name, visible: l.layer.object.visible }));
-      const d = p.capturePixels().data;
-      let amber = 0;
-      let ivory = 0;
-      for (let i = 0; i < d.length; i += 4) {
-        const r = d[i]!, g = d[i + 1]!, b = d[i + 2]!;
-        if (r > 90 && b / r < 0.5 && g / r > 0.55) amber++;
-        if (r > 100 && r >= b && b / r > 0.72 && g / r > 0.85) ivory++;
-      }
-      return { view: p.viewMode, layers, amber, ivory };
-    });
     expect(drawn.view).toBe('skeleton');
     expect(drawn.layers).toEqual([{ id: 'anatomy-bones', object: 'skeleton', visible: true }]);
     expect(drawn.amber).toBeGreaterThan(300);
