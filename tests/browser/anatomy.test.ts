@@ -7,58 +7,30 @@
 //   SINEW_UPDATE_REFERENCES=1 npx vitest run --project browser tests/browser/anatomy.test.ts
 
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { mkdtemp, rm } from 'node:fs/promises';
-import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
-import { chromium, type Browser, type Page } from 'playwright-core';
-import { build, preview, type PreviewServer } from 'vite';
+import { join } from 'node:path';
+import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { CHROMIUM_ARGS, chromiumPath, pauseAt, REPO_ROOT } from './harness';
+import { launchBrowser, pauseAt, REPO_ROOT, serveTestPage, type AppServer } from './harness';
 import { imageStats } from './image-compare';
 
 const REFERENCE_DIR = join(REPO_ROOT, 'tests/browser/reference');
 const UPDATE = process.env.SINEW_UPDATE_REFERENCES === '1';
 const VIEWPORT = { width: 480, height: 640 };
 
-let outDir = '';
-let server: PreviewServer;
+let server: AppServer;
 let browser: Browser;
 let base = '';
 
 beforeAll(async () => {
-  // Build the test page on its own (like the recording lab): the app's build has no such page.
-  outDir = await mkdtemp(join(tmpdir(), 'sinew-anatomy-page-'));
-  await build({
-    root: REPO_ROOT,
-    configFile: false,
-    base: './',
-    logLevel: 'warn',
-    build: {
-      outDir,
-      emptyOutDir: true,
-      target: 'es2022',
-      assetsInlineLimit: 0,
-      sourcemap: false,
-      rolldownOptions: { input: { anatomy: resolve(REPO_ROOT, 'tests/browser/pages/anatomy.html') } },
-    },
-    worker: { format: 'es' },
-  });
-  server = await preview({
-    root: REPO_ROOT,
-    configFile: false,
-    base: './',
-    logLevel: 'warn',
-    build: { outDir },
-    preview: { port: 0, host: '127.0.0.1', strictPort: false },
-  });
-  base = server.resolvedUrls!.local[0]!;
-  browser = await chromium.launch({ executablePath: chromiumPath(), headless: true, args: [...CHROMIUM_ARGS] });
+  // The test page is built on its own: the app's build has no such page.
+  server = await serveTestPage('tests/browser/pages/anatomy.html');
+  base = server.url;
+  browser = await launchBrowser();
 });
 
 afterAll(async () => {
   await browser?.close();
   await server?.close();
-  if (outDir) await rm(outDir, { recursive: true, force: true });
 });
 
 interface Shot {

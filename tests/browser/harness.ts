@@ -15,11 +15,13 @@
 // `npm run test:browser` builds first (vite build). No browser = the tests FAIL (never skip).
 
 import { existsSync, readFileSync } from 'node:fs';
+import { mkdtemp, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
 import type { AddressInfo } from 'node:net';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type ConsoleMessage, type Page } from 'playwright-core';
-import { preview, type PreviewServer } from 'vite';
+import { build, preview, type PreviewServer } from 'vite';
 import { afterAll, afterEach, beforeAll } from 'vitest';
 
 export const REPO_ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '../..');
@@ -77,6 +79,55 @@ export async function startPreview(): Promise<AppServer> {
     origin,
     close: () => server.close(),
   };
+}
+
+/**
+ * Builds one test page (an HTML file under tests/browser/pages/) on its own into a temp folder and
+ * serves it with `vite preview`: the app's build has no such pages. `url` is the server's base URL;
+ * open e.g. new URL('tests/browser/pages/x.html', url). close() stops the server and removes the build.
+ */
+export async function serveTestPage(htmlPath: string): Promise<AppServer> {
+  const outDir = await mkdtemp(join(tmpdir(), 'sinew-test-page-'));
+  try {
+    await build({
+      root: REPO_ROOT,
+      configFile: false,
+      base: './',
+      logLevel: 'warn',
+      build: {
+        outDir,
+        emptyOutDir: true,
+        target: 'es2022',
+        // As in vite.config.ts: the ffmpeg core and the anatomy asset stay separate, lazily fetched files.
+        assetsInlineLimit: 0,
+        sourcemap: false,
+        chunkSizeWarningLimit: 4000,
+        rolldownOptions: { input: { page: resolve(REPO_ROOT, htmlPath) } },
+      },
+      worker: { format: 'es' },
+    });
+    const server = await preview({
+      root: REPO_ROOT,
+      configFile: false,
+      base: './',
+      logLevel: 'warn',
+      build: { outDir },
+      preview: { port: 0, host: '127.0.0.1', strictPort: false },
+    });
+    const url = server.resolvedUrls?.local[0];
+    if (!url) throw new Error('vite preview did not report a URL');
+    return {
+      url,
+      origin: new URL(url).origin,
+      async close() {
+        await server.close();
+        await rm(outDir, { recursive: true, force: true });
+      },
+    };
+  } catch (e) {
+    await rm(outDir, { recursive: true, force: true });
+    throw e;
+  }
 }
 
 export async function launchBrowser(): Promise<Browser> {
