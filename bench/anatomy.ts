@@ -7,15 +7,13 @@
 //   ... heap growth        bytes allocated per frame (0 when the per-frame path allocates nothing)
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { setFlagsFromString } from 'node:v8';
-import { runInNewContext } from 'node:vm';
 import { decodeAnatomyAsset } from '../src/anatomy/asset.ts';
 import { fitAnatomy } from '../src/anatomy/fit.ts';
 import { createLandmarkSet, landmarkWorld } from '../src/anatomy/landmarks.ts';
 import { createAnatomyPose, solveSpine, updateAnatomyPose } from '../src/anatomy/pose.ts';
 import { parseAmc, parseAsf } from '../src/formats/index.ts';
 import { buildSkeleton, computePose, createPose } from '../src/kinematics/index.ts';
-import { bench, timePerCall } from './harness.ts';
+import { bench, heapGrowth, timePerCall } from './harness.ts';
 
 const ROOT = join(import.meta.dirname, '..');
 const CMU = join(ROOT, 'tests', 'fixtures', 'cmu');
@@ -60,15 +58,5 @@ bench('anatomy landmarks', 'us/frame', () => {
 
 bench('anatomy fit', 'ms/skeleton', () => round(timePerCall(() => fitAnatomy(skeleton, asset)) * 1e3));
 
-setFlagsFromString('--expose-gc');
-const gc = runInNewContext('gc') as () => void;
-function heapGrowth(frames: number, step: (k: number) => void): number {
-  for (let k = 0; k < frames; k++) step(k);
-  gc();
-  const before = process.memoryUsage().heapUsed;
-  for (let k = 0; k < frames; k++) step(k);
-  const after = process.memoryUsage().heapUsed;
-  return Math.max(0, Math.round(((after - before) / frames) * 100) / 100);
-}
 bench('anatomy update heap growth', 'bytes/frame', () => heapGrowth(50_000, (k) => updateAnatomyPose(fit, poses[k % n]!, apose)));
 bench('anatomy landmarks heap growth', 'bytes/frame', () => heapGrowth(50_000, (k) => landmarkWorld(set, poses[k % n]!, landmarkOut)));

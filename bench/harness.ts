@@ -6,6 +6,9 @@
 // and bench/run.ts lists the suite files (one import line each). Measurement functions may be async
 // (browser suites). Random inputs come from `random()`, seeded, so runs are comparable.
 
+import { setFlagsFromString } from 'node:v8';
+import { runInNewContext } from 'node:vm';
+
 export interface BenchRecord {
   name: string;
   unit: string;
@@ -85,4 +88,21 @@ function keep(x: unknown): void {
 }
 export function lastKept(): unknown {
   return kept;
+}
+
+setFlagsFromString('--expose-gc');
+const gc = runInNewContext('gc') as () => void;
+
+/**
+ * Heap growth per frame across many frames, after a full GC: 0 when the per-frame path allocates
+ * nothing. (The loops are short enough that no scavenge runs in between and hides garbage.) Warms up
+ * as long as the measured run, so JIT compilation (which allocates) is over before it.
+ */
+export function heapGrowth(frames: number, step: (k: number) => void): number {
+  for (let k = 0; k < frames; k++) step(k);
+  gc();
+  const before = process.memoryUsage().heapUsed;
+  for (let k = 0; k < frames; k++) step(k);
+  const after = process.memoryUsage().heapUsed;
+  return Math.max(0, Math.round(((after - before) / frames) * 100) / 100);
 }

@@ -5,7 +5,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseAmc, parseAsf } from '../src/formats/index.ts';
 import { buildSkeleton, computePose, computePoseAtTime, createPose } from '../src/kinematics/index.ts';
-import { bench, random, timePerCall } from './harness.ts';
+import { bench, heapGrowth, random, timePerCall } from './harness.ts';
 
 const CMU = join(import.meta.dirname, '..', 'tests', 'fixtures', 'cmu');
 const asf = parseAsf(readFileSync(join(CMU, '60', '60.asf'), 'utf8'), '60.asf');
@@ -33,23 +33,8 @@ bench('fk interpolated', 'us/frame', () => {
   return round((t / n) * 1e6);
 });
 
-// Heap growth across many frames, after a full GC: 0 when the per-frame path allocates nothing.
-// (The loops are short enough that no scavenge runs in between and hides garbage.) The interpolated
-// case passes one fixed time: a caller's freshly computed double is boxed at the call (16 bytes, the
-// caller's allocation, not FK's).
-import { setFlagsFromString } from 'node:v8';
-import { runInNewContext } from 'node:vm';
-setFlagsFromString('--expose-gc');
-const gc = runInNewContext('gc') as () => void;
-function heapGrowth(frames: number, step: (k: number) => void): number {
-  // Warm up as long as the measured run, so JIT compilation (which allocates) is over before it.
-  for (let k = 0; k < frames; k++) step(k);
-  gc();
-  const before = process.memoryUsage().heapUsed;
-  for (let k = 0; k < frames; k++) step(k);
-  const after = process.memoryUsage().heapUsed;
-  return Math.max(0, Math.round(((after - before) / frames) * 100) / 100);
-}
+// Heap growth (harness heapGrowth). The interpolated case passes one fixed time: a caller's freshly
+// computed double is boxed at the call (16 bytes, the caller's allocation, not FK's).
 const fixedTime = times[7]!;
 bench('fk heap growth', 'bytes/frame', () => heapGrowth(200_000, (k) => computePose(skeleton, motion, k % n, pose)));
 bench('fk interpolated heap growth', 'bytes/frame', () =>
