@@ -32,3 +32,27 @@ describe('app Record button', () => {
     s.expectClean();
   });
 });
+
+describe('recording background', () => {
+  it("record({background}) paints the recording's background and gives the live view its own back", async () => {
+    const s = await app.open('');
+    await waitForPlayer(s.page);
+    await pauseAt(s.page, 1.5);
+    const got = await s.page.evaluate(async () => {
+      const p = document.querySelector('sinew-player') as HTMLElementTagNameMap['sinew-player'];
+      const corner = async (blob: Blob) => {
+        const bitmap = await createImageBitmap(blob);
+        const ctx = new OffscreenCanvas(bitmap.width, bitmap.height).getContext('2d')!;
+        ctx.drawImage(bitmap, 0, 0);
+        return Array.from(ctx.getImageData(2, 2, 1, 1).data.slice(0, 3));
+      };
+      const green = await corner(await p.record({ format: 'png', width: 320, height: 180, background: '#00b140' }));
+      const plain = await corner(await p.record({ format: 'png', width: 320, height: 180 }));
+      return { green, plain };
+    });
+    // Top-left corner is sky (background), above any floor: the chosen colour, then the default again.
+    expect(Math.abs(got.green[0]! - 0x00) + Math.abs(got.green[1]! - 0xb1) + Math.abs(got.green[2]! - 0x40)).toBeLessThan(12);
+    expect(got.plain[1]!).toBeLessThan(60);
+    s.expectClean();
+  });
+});

@@ -5,7 +5,7 @@
 // - capturePixels(): the live view as it is now (device pixels).
 // - projectJoint(figure, bone): where a joint appears, in CSS pixels from the canvas' top-left.
 
-import { Vector3 } from 'three';
+import { Color, Fog, Vector3 } from 'three';
 import { FOLLOW_TAU } from '../../render';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base';
 import type { PlaybackApi } from './playback';
@@ -36,6 +36,8 @@ export interface RecordingSourceRequest {
   start: number;
   fps: number;
   frameCount: number;
+  /** Scene background for the recording, '#rgb' or '#rrggbb'; default: the player's own. */
+  background?: string;
 }
 
 export interface CaptureApi {
@@ -74,6 +76,18 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
         stage.controls.target.copy(savedTarget);
         stage.camera.position.copy(savedPosition);
       };
+      // A recording's own background (e.g. a green screen): the fog takes the same colour so the floor
+      // still fades into it. Set once for the whole recording and put back by dispose().
+      const savedBackground = stage.scene.background;
+      const savedFogColor = stage.scene.fog instanceof Fog ? stage.scene.fog.color.clone() : null;
+      if (init.background !== undefined) {
+        if (!/^#(?:[0-9a-f]{3}|[0-9a-f]{6})$/i.test(init.background)) {
+          throw new Error(`background must be a colour like '#00b140', got '${init.background}'`);
+        }
+        const color = new Color(init.background);
+        stage.scene.background = color;
+        if (stage.scene.fog instanceof Fog) stage.scene.fog.color.copy(color);
+      }
       return {
         width: init.width,
         height: init.height,
@@ -100,6 +114,8 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
         },
         dispose: () => {
           restore();
+          stage.scene.background = savedBackground;
+          if (savedFogColor && stage.scene.fog instanceof Fog) stage.scene.fog.color.copy(savedFogColor);
           this.restoreLiveView();
           this.requestRender();
         },
