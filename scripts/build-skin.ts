@@ -20,6 +20,7 @@ import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { gunzipSync } from 'node:zlib';
 
+import { closedMeshVolume } from '../src/anatomy/closed-mesh.ts';
 import {
   encodeSkinAsset,
   SKIN_INFLUENCES,
@@ -27,7 +28,6 @@ import {
   type SkinRigBone,
   type SkinSourceFile,
 } from '../src/skin/asset.ts';
-import { meshVolume } from '../src/skin/mesh.ts';
 
 const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 export const SKIN_SRC = join(ROOT, 'anatomy-src/makehuman');
@@ -292,7 +292,7 @@ export function buildSkin(srcDir = SKIN_SRC): Uint8Array {
     if (v >= vertexCount) throw new BuildError('base.obj', `a body face uses vertex ${v}, outside the body group`);
   checkManifold(triangles, vertexCount, 'base.obj');
   const positions = new Float32Array(obj.positions.subarray(0, 3 * vertexCount));
-  if (!(meshVolume(positions, triangles) > 0))
+  if (!(closedMeshVolume(positions, triangles) > 0))
     throw new BuildError('base.obj', 'the body encloses a negative volume (faces wound inside out)');
   const { bones, jointVertices } = readRig(
     JSON.parse(src.text('rig.cmu_mb.json')) as RigJson,

@@ -204,23 +204,6 @@ export function centroid(positions: ArrayLike<number>): [number, number, number]
   return [x / n, y / n, z / n];
 }
 
-/** Signed volume (positive for outward-facing closed meshes): a cheap orientation check. */
-export function signedVolume(mesh: TriMesh): number {
-  const p = mesh.positions;
-  const t = mesh.triangles;
-  let v = 0;
-  for (let i = 0; i < t.length; i += 3) {
-    const a = 3 * t[i];
-    const b = 3 * t[i + 1];
-    const c = 3 * t[i + 2];
-    v +=
-      p[a] * (p[b + 1] * p[c + 2] - p[b + 2] * p[c + 1]) -
-      p[a + 1] * (p[b] * p[c + 2] - p[b + 2] * p[c]) +
-      p[a + 2] * (p[b] * p[c + 1] - p[b + 1] * p[c]);
-  }
-  return v / 6;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Quadric error metric decimation (Garland & Heckbert 1997): repeatedly collapse the edge whose
 // merged vertex moves the surface least, refusing collapses that fold a face over or pinch the

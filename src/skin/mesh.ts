@@ -1,26 +1,6 @@
-// Closed-mesh measures for the skin: enclosed volume, and whether points lie inside (the checks of
-// tests/unit/skin-*.test.ts and `sinew skin`), vertex normals and areas. Setup-time code (allocates).
-
-/** Volume enclosed by a closed, consistently wound triangle mesh (divergence theorem: signed tetrahedra). */
-export function meshVolume(positions: ArrayLike<number>, triangles: ArrayLike<number>): number {
-  let v = 0;
-  for (let t = 0; t < triangles.length; t += 3) {
-    const a = 3 * triangles[t],
-      b = 3 * triangles[t + 1],
-      c = 3 * triangles[t + 2];
-    const ax = positions[a],
-      ay = positions[a + 1],
-      az = positions[a + 2];
-    const bx = positions[b],
-      by = positions[b + 1],
-      bz = positions[b + 2];
-    const cx = positions[c],
-      cy = positions[c + 1],
-      cz = positions[c + 2];
-    v += ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
-  }
-  return v / 6;
-}
+// Closed-mesh measures for the skin: whether points lie inside (the checks of tests/unit/skin-*.test.ts
+// and `sinew skin`), vertex normals and areas (its volume: src/anatomy/closed-mesh.ts). Setup-time code
+// (allocates).
 
 /** The cross product of triangle t's edges (its normal, twice its area long) into out. */
 function triangleCross(positions: ArrayLike<number>, triangles: ArrayLike<number>, t: number, out: Float64Array): void {

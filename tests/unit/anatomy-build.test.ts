@@ -3,8 +3,9 @@
 
 import { describe, expect, it } from 'vitest';
 
-import { decimate, mirrorZ, signedVolume, smoothNormals, weld } from '../../scripts/anatomy/mesh-ops.ts';
+import { decimate, mirrorZ, smoothNormals, weld } from '../../scripts/anatomy/mesh-ops.ts';
 import { decodeOctahedral, dequantizePosition, encodeOctahedral, quantizePosition } from '../../src/anatomy/asset.ts';
+import { closedMeshVolume } from '../../src/anatomy/closed-mesh.ts';
 
 // A unit cube: 8 corners, 6 outward quads, each split into two triangles.
 const CUBE_QUADS = [
@@ -36,7 +37,7 @@ describe('mesh operations', () => {
   it('mirrors through z = 0 keeping the volume positive', () => {
     const m = mirrorZ(cube());
     expect(Math.min(...Array.from(m.positions).filter((_, i) => i % 3 === 2))).toBe(-1);
-    expect(signedVolume(m)).toBeCloseTo(1, 12);
+    expect(closedMeshVolume(m.positions, m.triangles)).toBeCloseTo(1, 12);
   });
 
   it('decimates a finely tessellated sphere close to the surface', () => {
@@ -71,7 +72,9 @@ describe('mesh operations', () => {
       expect(Math.abs(r - 1)).toBeLessThan(0.01);
     }
     // Volume of the decimated sphere within 3 % of the original polyhedron's.
-    expect(signedVolume(small) / signedVolume(sphere)).toBeGreaterThan(0.97);
+    expect(
+      closedMeshVolume(small.positions, small.triangles) / closedMeshVolume(sphere.positions, sphere.triangles),
+    ).toBeGreaterThan(0.97);
     expect(before).toBeGreaterThan(6000);
   });
 });

@@ -9,6 +9,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
 import { loadBodyModel } from '../../src/anatomy/body-model-io.ts';
+import { closedMeshVolume } from '../../src/anatomy/closed-mesh.ts';
 import {
   createMuscleSet,
   muscleConstants,
@@ -82,48 +83,45 @@ const evaluator = createShapeEvaluator(set);
 
 /**
  * The belly's volume from the drawn triangles themselves (independent of the closed form the shapes
- * use): the template's triangles of the belly bands, capped at the end rings, signed tetrahedra.
+ * use): the template's triangles of the belly bands, capped at the end rings like the template's own
+ * caps, as one closed mesh (closedMeshVolume: signed tetrahedra).
  */
 const templates = [tubeTemplate(false), tubeTemplate(true)];
-const meshBuffer = new Float64Array(TUBE_VERTICES * 3);
-function triangleVolume(rings: Float32Array, m: number): number {
-  const mirrored = set.muscles[m].side === 'l';
-  const p = tubePositions(rings, m, mirrored, meshBuffer);
-  // belly rings BELLY_FIRST..BELLY_LAST: the triangles whose vertices all lie there, plus caps over the end rings
-  const idx = templates[mirrored ? 1 : 0].indices;
+const BELLY_LAST_RING = BELLY_FIRST + BELLY_RINGS - 1;
+/** The belly's closed mesh: the tube's vertices, then the centres of its first and last ring. */
+const bellyMesh = new Float64Array((TUBE_VERTICES + 2) * 3);
+const bellyIndex = templates.map((template, mirrored) => {
   const ring = (v: number): number => Math.floor(v / TUBE_SIDES);
-  const first = BELLY_FIRST;
-  const last = BELLY_FIRST + BELLY_RINGS - 1;
-  const centre = (k: number): number[] => {
-    const o = m * MUSCLE_STRIDE + k * RING_STRIDE;
-    return [rings[o + RING.cx], rings[o + RING.cy], rings[o + RING.cz]];
+  const inBelly = (v: number): boolean => v < TUBE_CAP_START && ring(v) >= BELLY_FIRST && ring(v) <= BELLY_LAST_RING;
+  const out: number[] = [];
+  const tri = (a: number, b: number, c: number): void => {
+    if (mirrored) out.push(a, c, b);
+    else out.push(a, b, c);
   };
-  const det = (a: number[], b: number[], c: number[]): number =>
-    a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
-  const o = centre(first);
-  const at = (v: number): number[] => [p[3 * v] - o[0], p[3 * v + 1] - o[1], p[3 * v + 2] - o[2]];
-  let six = 0;
+  const idx = template.indices;
   for (let i = 0; i < idx.length; i += 3) {
     const [a, b, c] = [idx[i], idx[i + 1], idx[i + 2]];
-    if (a >= TUBE_CAP_START || b >= TUBE_CAP_START || c >= TUBE_CAP_START) continue;
-    const rs = [ring(a), ring(b), ring(c)];
-    if (rs.some((r) => r < first || r > last) || rs.every((r) => r === rs[0])) continue;
-    six += det(at(a), at(b), at(c));
+    // the side bands only: the template's own caps close the tendons' ends, not the belly's
+    if (inBelly(a) && inBelly(b) && inBelly(c) && !(ring(a) === ring(b) && ring(b) === ring(c))) out.push(a, b, c);
   }
-  // the end caps: fans from the end rings' centres, wound like the template's caps
-  const sgn = mirrored ? -1 : 1;
-  for (const [k, dir] of [
-    [first, -1],
-    [last, 1],
-  ] as const) {
-    const cc = centre(k).map((x, d) => x - o[d]);
-    for (let j = 0; j < TUBE_SIDES; j++) {
-      const u = at(k * TUBE_SIDES + j);
-      const v = at(k * TUBE_SIDES + ((j + 1) % TUBE_SIDES));
-      six += dir * sgn * det(cc, u, v);
-    }
+  const at = (k: number, j: number): number => k * TUBE_SIDES + (j % TUBE_SIDES);
+  for (let j = 0; j < TUBE_SIDES; j++) tri(TUBE_VERTICES, at(BELLY_FIRST, j + 1), at(BELLY_FIRST, j));
+  for (let j = 0; j < TUBE_SIDES; j++) tri(TUBE_VERTICES + 1, at(BELLY_LAST_RING, j), at(BELLY_LAST_RING, j + 1));
+  return Uint32Array.from(out);
+});
+function triangleVolume(rings: Float32Array, m: number): number {
+  const mirrored = set.muscles[m].side === 'l';
+  tubePositions(rings, m, mirrored, bellyMesh);
+  for (const [v, k] of [
+    [TUBE_VERTICES, BELLY_FIRST],
+    [TUBE_VERTICES + 1, BELLY_LAST_RING],
+  ]) {
+    const o = m * MUSCLE_STRIDE + k * RING_STRIDE;
+    bellyMesh[3 * v] = rings[o + RING.cx];
+    bellyMesh[3 * v + 1] = rings[o + RING.cy];
+    bellyMesh[3 * v + 2] = rings[o + RING.cz];
   }
-  return six / 6;
+  return closedMeshVolume(bellyMesh, bellyIndex[mirrored ? 1 : 0]);
 }
 
 describe('muscle set', () => {

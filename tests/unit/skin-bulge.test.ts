@@ -6,6 +6,7 @@ import { readFileSync } from 'node:fs';
 
 import { describe, expect, it } from 'vitest';
 
+import { closedMeshVolume } from '../../src/anatomy/closed-mesh.ts';
 import { computePose, createPose, type Pose, restPose } from '../../src/kinematics/index.ts';
 import {
   bindSkinBulge,
@@ -16,7 +17,6 @@ import {
   decodeSkinAsset,
   fitSkin,
   InsideTest,
-  meshVolume,
   setBulge,
   skinBulgeAtRest,
   type SkinFit,
@@ -56,7 +56,7 @@ function measure(f: number) {
   setBulge(bulge, muscles.evaluate(pose).rings);
   updateSkinPose(fit, pose, skin, bulge);
   const bulged = sectionAround(pose, humerus, AT, skin.positions, fit.triangles);
-  const bulgedVolume = meshVolume(skin.positions, fit.triangles);
+  const bulgedVolume = closedMeshVolume(skin.positions, fit.triangles);
   updateSkinPose(fit, pose, skin);
   const plain = sectionAround(pose, humerus, AT, skin.positions, fit.triangles);
   return {
@@ -64,7 +64,7 @@ function measure(f: number) {
     bulged,
     plain,
     bulgedVolume,
-    plainVolume: meshVolume(skin.positions, fit.triangles),
+    plainVolume: closedMeshVolume(skin.positions, fit.triangles),
   };
 }
 

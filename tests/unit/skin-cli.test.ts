@@ -6,10 +6,10 @@ import { join } from 'node:path';
 
 import { describe, expect, it } from 'vitest';
 
+import { closedMeshVolume } from '../../src/anatomy/closed-mesh.ts';
 import { main } from '../../src/cli/sinew.ts';
 import { parseAmc, parseAsf } from '../../src/formats/index.ts';
 import { buildSkeleton, computePose, createPose } from '../../src/kinematics/index.ts';
-import { meshVolume } from '../../src/skin/index.ts';
 import { sectionAround } from './skin-measure.ts';
 
 async function run(args: string[]): Promise<{ code: number; out: string; err: string }> {
@@ -70,7 +70,7 @@ describe('sinew skin', () => {
     const { v, f } = readObj(obj);
     expect(v.length / 3).toBe(13380);
     expect(f.length / 3).toBe(26756);
-    expect(meshVolume(v, f) / json.volume).toBeCloseTo(1, 4);
+    expect(closedMeshVolume(v, f) / json.volume).toBeCloseTo(1, 4);
   });
 
   it('lifts the skin over the muscles: the flexed upper arm is thicker in the OBJ, unless --no-bulge', async () => {

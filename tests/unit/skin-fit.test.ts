@@ -11,6 +11,7 @@ import { decodeAnatomyAsset } from '../../src/anatomy/asset.ts';
 import { fitBodies } from '../../src/anatomy/body-fit.ts';
 import { loadBodyModel } from '../../src/anatomy/body-model-io.ts';
 import { createBodyPose, updateBodyPose } from '../../src/anatomy/body-pose.ts';
+import { closedMeshVolume } from '../../src/anatomy/closed-mesh.ts';
 import { bodyPoint } from '../../src/anatomy/model-fk.ts';
 import type { BonesHeader } from '../../src/anatomy/types.ts';
 import { parseAmc, parseAsf } from '../../src/formats/index.ts';
@@ -28,7 +29,6 @@ import {
   decodeSkinAsset,
   fitSkin,
   InsideTest,
-  meshVolume,
   type SkinFit,
   updateSkinPose,
 } from '../../src/skin/index.ts';
@@ -94,7 +94,7 @@ describe('skin asset', () => {
   it('holds the closed 13,380-vertex body with its weights, 31 rig bones and 18 macro targets', () => {
     expect(asset.header.vertexCount).toBe(13380);
     expect(asset.header.triangleCount).toBe(26756); // 13,378 quads; V - E + F = 2: a sphere
-    expect(meshVolume(asset.positions, asset.triangles)).toBeGreaterThan(0.05); // m^3, outward winding
+    expect(closedMeshVolume(asset.positions, asset.triangles)).toBeGreaterThan(0.05); // m^3, outward winding
     expect(asset.header.bones).toHaveLength(31);
     expect(asset.header.targets).toHaveLength(18);
     for (let v = 0; v < asset.header.vertexCount; v++) {
@@ -170,10 +170,10 @@ describe('skin fitted to every shared CMU skeleton', () => {
     for (const s of subjects) {
       const fit = fitOf(s);
       const skin = createSkinPose(fit);
-      const body = meshVolume(fit.bind, fit.triangles);
+      const body = closedMeshVolume(fit.bind, fit.triangles);
       for (const { label, pose } of poses(s, 8)) {
         updateSkinPose(fit, pose, skin);
-        const change = Math.abs(meshVolume(skin.positions, fit.triangles) / body - 1);
+        const change = Math.abs(closedMeshVolume(skin.positions, fit.triangles) / body - 1);
         if (label === 'rest') worstRest = Math.max(worstRest, change);
         if (change > worst) [worst, worstAt] = [change, `${s.dir} ${label}`];
       }

@@ -6,6 +6,7 @@ import { readFile, writeFile } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 
 import { loadBodyModel } from '../../anatomy/body-model-io.ts';
+import { closedMeshVolume } from '../../anatomy/closed-mesh.ts';
 import { parseAmc, parseAsf } from '../../formats/index.ts';
 import { buildSkeleton, computePose, createPose, type Pose, restPose, type Units } from '../../kinematics/index.ts';
 import {
@@ -15,7 +16,6 @@ import {
   createSkinPose,
   decodeSkinAsset,
   fitSkin,
-  meshVolume,
   NEUTRAL_SHAPE,
   parseShapeValue,
   setBulge,
@@ -129,8 +129,8 @@ export const command: CliCommand = {
       fit.jointBones,
       (b, j) => `${JSON.stringify(skeleton.names[b])}:${vec(skin.joints, 3 * j)}`,
     );
-    const volume = meshVolume(skin.positions, fit.triangles);
-    const restVolume = meshVolume(
+    const volume = closedMeshVolume(skin.positions, fit.triangles);
+    const restVolume = closedMeshVolume(
       updateSkinPose(fit, restPose(skeleton, createPose(skeleton, units)), createSkinPose(fit)).positions,
       fit.triangles,
     );
@@ -138,7 +138,7 @@ export const command: CliCommand = {
     if (obj !== undefined) await writeFile(obj, skinObj(skin.positions, fit.triangles));
     io.out(
       `{"vertices":${fit.vertexCount},"triangles":${fit.triangles.length / 3},"volume":${formatFloat32(volume)},"restVolume":${formatFloat32(restVolume)},` +
-        `"bindVolume":${formatFloat32(meshVolume(fit.bind, fit.triangles))},"shape":${JSON.stringify(fit.shape)},` +
+        `"bindVolume":${formatFloat32(closedMeshVolume(fit.bind, fit.triangles))},"shape":${JSON.stringify(fit.shape)},` +
         `"bulge":{"muscles":${bulge?.muscles.length ?? 0},"largestPush":${formatFloat32(bulge ? largestPush(bulge) : 0)}},` +
         `"joints":{\n${joints.join(',\n')}\n}}\n`,
     );
