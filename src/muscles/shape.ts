@@ -167,6 +167,7 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
   const t = new Float64Array(RINGS_ * 3);
   const halfSpacing = new Float64Array(RINGS_);
   const q = new Float64Array(RINGS_);
+  const spacing = new Float64Array(RINGS_);
   const v = new Float64Array(3);
   const model = new Int8Array(n);
   const tendonOf = Int32Array.from(set.muscles, (m) => m.tendon);
@@ -201,26 +202,34 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
     return clamped;
   }
 
+  /** Segment lengths of the current path (segment i from point i to i + 1); grows with the longest path seen. */
+  let segs = new Float64Array(64);
+
   /** Centres of muscle m's rings on its path; metrics length / fibre / strain / clamped. */
   function centres(paths: MusclePaths, m: number, out: ShapeFrame): void {
     const pts = paths.points;
     const tendon = tendonOf[m];
     const first = paths.start[tendon];
     const count = paths.count[tendon];
+    if (count > segs.length) segs = new Float64Array(2 * count);
     let Lp = 0;
-    for (let i = 1; i < count; i++) Lp += dist(pts, 3 * (first + i - 1), 3 * (first + i));
+    for (let i = 1; i < count; i++) {
+      const d = dist(pts, 3 * (first + i - 1), 3 * (first + i));
+      segs[i - 1] = d;
+      Lp += d;
+    }
     const L = paths.length ? paths.length[tendon] : Lp;
     const clamped = ringArcs(m, L, Lp);
     const rings = out.rings;
     let seg = 0;
     let segStart = 0;
-    let segLength = count > 1 ? dist(pts, 3 * first, 3 * first + 3) : 0;
+    let segLength = count > 1 ? segs[0] : 0;
     for (let k = 0; k < RINGS_; k++) {
       const s = ringS[k];
       while (seg < count - 2 && s > segStart + segLength) {
         segStart += segLength;
         seg++;
-        segLength = dist(pts, 3 * (first + seg), 3 * (first + seg + 1));
+        segLength = segs[seg];
       }
       const f = segLength > 0 ? Math.min(1, Math.max(0, (s - segStart) / segLength)) : 0;
       const a = 3 * (first + seg);
@@ -303,16 +312,22 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
     }
   }
 
+  /** spacing[i] := distance from belly ring i to ring i + 1 of muscle m (both solves use it). */
+  function bellySpacing(rings: Float32Array, m: number): void {
+    const base = m * MUSCLE_STRIDE_;
+    for (let i = BELLY_FIRST_; i < BELLY_LAST_; i++)
+      spacing[i] = dist(rings, base + i * RING_STRIDE_, base + (i + 1) * RING_STRIDE_);
+  }
+
   /** Scale x of the profile that gives the belly volume V, for flatness q (quadratic, closed form). */
-  function solveProfile(rings: Float32Array, m: number): number {
+  function solveProfile(m: number): number {
     const rT = c.tendonRadius[m];
     const g0 = model[m] * RINGS_;
-    const base = m * MUSCLE_STRIDE_;
     let c0 = 0;
     let c1 = 0;
     let c2 = 0;
     for (let i = BELLY_FIRST_; i < BELLY_LAST_; i++) {
-      const h = dist(rings, base + i * RING_STRIDE_, base + (i + 1) * RING_STRIDE_);
+      const h = spacing[i];
       const qi = q[i];
       const qj = q[i + 1];
       const gi = profile[g0 + i];
@@ -334,13 +349,14 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
     const fan = model[m] !== FUSIFORM;
     const half = halfSpacing;
     q.fill(1);
-    let x = solveProfile(rings, m);
+    bellySpacing(rings, m);
+    let x = solveProfile(m);
     if (fan) {
       for (let k = BELLY_FIRST_; k <= BELLY_LAST_; k++) {
         const r = rT + x * profile[g0 + k];
         q[k] = half[k] > 0 ? Math.min(MAX_FLATNESS, Math.max(1, half[k] / r)) : 1;
       }
-      x = solveProfile(rings, m);
+      x = solveProfile(m);
     }
     let peak = 0;
     const base = m * MUSCLE_STRIDE_;
@@ -348,7 +364,7 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
       const r = rT + x * profile[g0 + k];
       rings[base + k * RING_STRIDE_ + R_A] = q[k] * r;
       rings[base + k * RING_STRIDE_ + R_B] = r;
-      peak = Math.max(peak, r * Math.sqrt(q[k]));
+      peak = Math.max(peak, q[k] === 1 ? r : r * Math.sqrt(q[k]));
     }
     out.metrics[m * METRIC_STRIDE_ + M_RADIUS] = peak;
     if (x === 0) out.metrics[m * METRIC_STRIDE_ + M_CLAMPED] = 1;

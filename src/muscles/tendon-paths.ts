@@ -64,6 +64,21 @@ import {
   WRAP_T1,
 } from './wrap.ts';
 
+// Imported names copied into module constants: the per-frame code must not go through an import
+// binding (module namespace getters under the Node test, CLI and bench loaders).
+const bodyPoint_ = bodyPoint;
+const evaluateTendon_ = evaluateTendon;
+const sampleWrapArc_ = sampleWrapArc;
+const GEOM_CENTER_ = GEOM_CENTER;
+const GEOM_RADIUS_ = GEOM_RADIUS;
+const GEOM_ROTATION_ = GEOM_ROTATION;
+const GEOM_STRIDE_ = GEOM_STRIDE;
+const POINT_PULLEY_ = POINT_PULLEY;
+const POINT_SITE_ = POINT_SITE;
+const WRAP_AXIS_ = WRAP_AXIS;
+const WRAP_T0_ = WRAP_T0;
+const WRAP_T1_ = WRAP_T1;
+
 /** What a path point is (TendonPathFrame.kind). */
 export const PATH_POINT = { site: 0, tangent: 1, arc: 2, pulley: 3 } as const;
 
@@ -223,9 +238,9 @@ function placeGeom(
   g: number,
 ): void {
   const m = 16 * b;
-  const o = g * GEOM_STRIDE;
+  const o = g * GEOM_STRIDE_;
   const gl = 16 * g;
-  bodyPoint(matrices, b, G[gl + 12], G[gl + 13], G[gl + 14], geoms, o + GEOM_CENTER);
+  bodyPoint_(matrices, b, G[gl + 12], G[gl + 13], G[gl + 14], geoms, o + GEOM_CENTER_);
   // axes[3c..3c+2] = A * (column c of G's rotation)
   for (let c = 0; c < 3; c++) {
     const gx = G[gl + 4 * c],
@@ -260,8 +275,8 @@ function placeGeom(
   axes[3 * third + 1] = az * cx - ax * cz;
   axes[3 * third + 2] = ax * cy - ay * cx;
   // rotation row-major, columns = the axes
-  for (let r = 0; r < 3; r++) for (let k = 0; k < 3; k++) geoms[o + GEOM_ROTATION + 3 * r + k] = axes[3 * k + r]!;
-  geoms[o + GEOM_RADIUS] = radii[g] * (cylinder ? Math.sqrt(Math.abs(det) / keptLength) : Math.cbrt(Math.abs(det)));
+  for (let r = 0; r < 3; r++) for (let k = 0; k < 3; k++) geoms[o + GEOM_ROTATION_ + 3 * r + k] = axes[3 * k + r]!;
+  geoms[o + GEOM_RADIUS_] = radii[g] * (cylinder ? Math.sqrt(Math.abs(det) / keptLength) : Math.cbrt(Math.abs(det)));
 }
 
 /** Point k of the evaluated path into point slot w of the frame, with its kind and reference. */
@@ -334,19 +349,19 @@ export function createTendonPathEvaluator(model: BodyModel, options: TendonPathO
     let w = first;
     for (let k = 0; k < path.count; k++) {
       const obj = path.obj[k];
-      if (obj === POINT_SITE) putPoint(path, k, out, w++, PATH_POINT.site, path.site[k]);
-      else if (obj === POINT_PULLEY) putPoint(path, k, out, w++, PATH_POINT.pulley, -1);
+      if (obj === POINT_SITE_) putPoint(path, k, out, w++, PATH_POINT.site, path.site[k]);
+      else if (obj === POINT_PULLEY_) putPoint(path, k, out, w++, PATH_POINT.pulley, -1);
       else {
         // A wrap pair: tangent, corners, tangent (k + 1).
         putPoint(path, k, out, w++, PATH_POINT.tangent, obj);
         for (let c = 0; c < 3; c++) {
-          arc[WRAP_T0 + c] = path.points[3 * k + c]!;
-          arc[WRAP_T1 + c] = path.points[3 * k + 3 + c]!;
+          arc[WRAP_T0_ + c] = path.points[3 * k + c]!;
+          arc[WRAP_T1_ + c] = path.points[3 * k + 3 + c]!;
         }
-        for (let c = 0; c < 4; c++) arc[WRAP_AXIS + c] = path.arcs[4 * k + c]!;
-        const sweep = Math.abs(arc[WRAP_AXIS + 3]);
+        for (let c = 0; c < 4; c++) arc[WRAP_AXIS_ + c] = path.arcs[4 * k + c]!;
+        const sweep = Math.abs(arc[WRAP_AXIS_ + 3]);
         const n = sweep > 0 ? Math.min(corners, Math.ceil(sweep / arcStep)) : 0;
-        sampleWrapArc(arc, 0, geoms, obj * GEOM_STRIDE, n, true, out.points, 3 * w, 3);
+        sampleWrapArc_(arc, 0, geoms, obj * GEOM_STRIDE_, n, true, out.points, 3 * w, 3);
         for (let c = 0; c < n; c++) {
           out.kind[w] = PATH_POINT.arc;
           out.ref[w++] = obj;
@@ -361,7 +376,7 @@ export function createTendonPathEvaluator(model: BodyModel, options: TendonPathO
   function place(matrices: ArrayLike<number>): void {
     for (let k = 0; k < usedSites.length; k++) {
       const s = usedSites[k];
-      bodyPoint(matrices, siteBody[s], sitePos[3 * s], sitePos[3 * s + 1], sitePos[3 * s + 2], sites, 3 * s);
+      bodyPoint_(matrices, siteBody[s], sitePos[3 * s], sitePos[3 * s + 1], sitePos[3 * s + 2], sites, 3 * s);
     }
     for (let g = 0; g < ng; g++)
       placeGeom(matrices, geomBody[g], geomLocal, geomRadius, geomCylinder[g] === 1, geoms, g);
@@ -370,7 +385,7 @@ export function createTendonPathEvaluator(model: BodyModel, options: TendonPathO
   function evaluate(matrices: ArrayLike<number>, out: TendonPathFrame): void {
     place(matrices);
     for (let i = 0; i < layout.count; i++) {
-      evaluateTendon(table, layout.tendon[i], sites, geoms, path);
+      evaluateTendon_(table, layout.tendon[i], sites, geoms, path);
       out.length[i] = path.length;
       out.count[i] = writeSlot(i, out);
     }
@@ -379,7 +394,7 @@ export function createTendonPathEvaluator(model: BodyModel, options: TendonPathO
   function evaluateLengths(matrices: ArrayLike<number>, lengths: { [i: number]: number }, offset = 0): void {
     place(matrices);
     for (let i = 0; i < layout.count; i++) {
-      evaluateTendon(table, layout.tendon[i], sites, geoms, path);
+      evaluateTendon_(table, layout.tendon[i], sites, geoms, path);
       lengths[offset + i] = path.length;
     }
   }

@@ -168,11 +168,16 @@ export function tubePositions(rings: ArrayLike<number>, m: number, mirrored: boo
 export function bellyVolume(rings: ArrayLike<number>, m: number, mirrored: boolean, tangents?: Float64Array): number {
   const sign = mirrored ? -1 : 1;
   let six = 0;
-  ringAxes6(rings, m, BELLY_FIRST_, sign, tangents, axesA);
+  // Ring k's axes in A, ring k + 1's in B; the two buffers swap roles each step (no copy).
+  let A = axesA;
+  let B = axesB;
+  ringAxes6(rings, m, BELLY_FIRST_, sign, tangents, A);
   for (let k = BELLY_FIRST_; k < BELLY_LAST_; k++) {
-    ringAxes6(rings, m, k + 1, sign, tangents, axesB);
-    six += closedBand(rings, m * MUSCLE_STRIDE_ + k * RING_STRIDE_, axesA, axesB);
-    axesA.set(axesB);
+    ringAxes6(rings, m, k + 1, sign, tangents, B);
+    six += closedBand(rings, m * MUSCLE_STRIDE_ + k * RING_STRIDE_, A, B);
+    const next = A;
+    A = B;
+    B = next;
   }
   return (sign * six) / 6;
 }
