@@ -129,9 +129,13 @@ describe('physiology over the shared clips (strain against the FK joint angles, 
       // scaled with the CMU shoulder width (1.3 to 1.6 x for subjects 60 and 61), carrying the biceps
       // origins on the scapula along (medians -0.65 to -0.84); the scapula now keeps its size
       // (body-fit.ts, the chains). Measured: BIClong -0.878, BICshort -0.860 (right); BIClong -0.845,
-      // BICshort -0.737 (left). The left short head lags because these clips move the left shoulder
-      // more: e.g. 14_04 left elbow 36 deg under 100 deg of shoulder elevation (right: 87 under 24),
-      // 05_02 left elevation 115 deg (r -0.11); so 0.7 is what is asserted for the two heads.
+      // BICshort -0.737 (left). Not a left-right fault: the chain plays a clip and its mirror image as
+      // mirror images (muscles-sides.test.ts, the biceps within 0.01 mm), and with both shoulders held
+      // both sides follow the elbow alike (BICshort -0.958 right, -0.966 left, asserted there at 0.9).
+      // The left lags because these clips move the left shoulder more: e.g. 14_04 left elbow 36 deg
+      // under 100 deg of shoulder elevation (right: 87 under 24), 05_02 left elevation 115 deg (r -0.11);
+      // the partial correlation with the thorax-humerus angle held is -0.856 left, -0.900 right. So 0.7
+      // is what is asserted for the two heads over the clips as they are.
       for (const m of ['BIClong', 'BICshort']) expect(r(m, 'elbow', side), m).toBeLessThanOrEqual(-0.7);
       for (const m of ['TRIlat', 'TRImed']) expect(r(m, 'elbow', side), m).toBeGreaterThanOrEqual(0.85);
     });
