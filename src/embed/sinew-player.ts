@@ -39,6 +39,7 @@
 
 import '../render/index.ts'; // registers the built-in view modes
 
+import { compose } from './compose.ts';
 import { AnatomyPrefetchFeature } from './features/anatomy-prefetch.ts';
 import { BodyShapeFeature } from './features/body-shape.ts';
 import { CameraFeature } from './features/camera.ts';
@@ -61,36 +62,45 @@ import { SinewPlayerBase } from './player-base.ts';
 import type { SinewPlayerEventMap } from './player-events.generated.ts';
 import { RecordFeature } from './record-feature.ts';
 
-export class SinewPlayer extends WidgetPlotFeature(
-  WidgetFaceFeature(
-    LazyFeature(
-      WidgetAttributesFeature(
-        ClipDataFeature(
-          LoopRangeFeature(
-            RecordFeature(
-              NoticeFeature(
-                AnatomyPrefetchFeature(
-                  MusclesFeature(
-                    PickingFeature(
-                      CaptureFeature(
-                        KeyboardFeature(
-                          ControlsFeature(
-                            CameraFeature(
-                              ViewFeature(BodyShapeFeature(PlaybackFeature(LoadingFeature(SinewPlayerBase)))),
-                            ),
-                          ),
-                        ),
-                      ),
-                    ),
-                  ),
-                ),
-              ),
-            ),
-          ),
-        ),
-      ),
-    ),
-  ),
+// The features, bottom of the class first: each one's methods run around (call super into) those listed
+// before it. Why this order:
+// - A feature comes after every feature it reads (its `Needs` type; compose() rejects a feature listed
+//   before one it needs): controls, keyboard, capture, record, the widget ones on playback, view,
+//   camera and loading; anatomy prefetch on loading and view; the plot on muscles.
+// - body shape before view: view's figureViewCreated builds the layers after body shape has set the
+//   skin's shape, so a skin is fitted once, in the right shape.
+// - picking after playback: its tick looks under the pointer once playback has posed the figures.
+// - loop range after playback: its tick keeps the time in range before playback poses the figures (no
+//   frame outside the range is drawn) and its play() starts from `from`.
+// - clip data after anatomy prefetch after loading: the prefetch starts the bones' fetch before the
+//   clips are parsed; clip data records where each clip came from around the whole load.
+// - widget attributes after loop range and playback: once playback has seeked to 0 and autoplayed and
+//   the loop range forgot the old clip's range, it applies start, end and time to the new clips.
+// - lazy after widget attributes: it wraps the whole clipsLoaded (autoplay included) and play(), so an
+//   off-screen player does not start.
+// - widget face and plot last: presentation only; the face's tick runs in the frame that first draws
+//   a clip, so the poster goes in that same paint.
+export class SinewPlayer extends compose(
+  SinewPlayerBase,
+  LoadingFeature,
+  PlaybackFeature,
+  BodyShapeFeature,
+  ViewFeature,
+  CameraFeature,
+  ControlsFeature,
+  KeyboardFeature,
+  CaptureFeature,
+  PickingFeature,
+  MusclesFeature,
+  AnatomyPrefetchFeature,
+  NoticeFeature,
+  RecordFeature,
+  LoopRangeFeature,
+  ClipDataFeature,
+  WidgetAttributesFeature,
+  LazyFeature,
+  WidgetFaceFeature,
+  WidgetPlotFeature,
 ) {
   // Listeners get the event each type really is (SinewPlayerEventMap, generated from
   // docs/player-api.json), e.g. `addEventListener('load', (e) => e.detail.figures)` without a cast.

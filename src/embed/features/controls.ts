@@ -58,13 +58,32 @@ export function formatTime(seconds: number): string {
   return `${h > 0 ? `${h}:` : ''}${mm}:${String(sec).padStart(2, '0')}.${String(cs).padStart(2, '0')}`;
 }
 
+/** The controls' elements (built on the first `controls`). Written out: an inferred type would go through
+ * HTMLElementTagNameMap, which names <sinew-player>, whose class is composed from this feature. */
+interface ControlsUi {
+  transport: HTMLDivElement;
+  views: HTMLDivElement;
+  viewGroup: HTMLDivElement;
+  viewSelect: HTMLSelectElement;
+  cameras: HTMLDivElement;
+  cameraButtons: Map<CameraPreset, HTMLButtonElement>;
+  cameraSelect: HTMLSelectElement;
+  play: HTMLButtonElement;
+  current: HTMLSpanElement;
+  total: HTMLSpanElement;
+  scrub: HTMLInputElement;
+  frame: HTMLSpanElement;
+  speed: HTMLSelectElement;
+  loop: HTMLButtonElement;
+}
+
 export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
   abstract class Controls extends Base {
     static override get observedAttributes(): string[] {
       return [...super.observedAttributes, 'controls'];
     }
 
-    private ui: ReturnType<Controls['buildUi']> | null = null;
+    private ui: ControlsUi | null = null;
     private scrubbing = false;
     private resumeAfterScrub = false;
 
@@ -82,7 +101,7 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       for (const part of [this.ui.transport, this.ui.views, this.ui.cameras]) part.hidden = !on;
     }
 
-    private buildUi() {
+    private buildUi(): ControlsUi {
       const play = el('button', { className: 'play', title: 'Play (Space)' }, icon('play'));
       play.setAttribute('aria-label', 'Play');
       play.setAttribute('part', 'play-button');
