@@ -245,7 +245,7 @@ describe('a body that stops arriving after the headers', () => {
         new ReadableStream<Uint8Array>({
           async pull(c) {
             if (sent >= chunks.length) return new Promise<void>(() => undefined); // silent forever
-            await new Promise((r) => setTimeout(r, gapMs));
+            await new Promise((r) => setTimeout(r, gapMs)); // the network's gap (fake timers: no real wait)
             c.enqueue(new TextEncoder().encode(chunks[sent++]));
           },
           cancel: onCancel,
@@ -282,7 +282,7 @@ describe('a body that stops arriving after the headers', () => {
       return new Response(
         new ReadableStream<Uint8Array>({
           async pull(c) {
-            await new Promise((r) => setTimeout(r, 90));
+            await new Promise((r) => setTimeout(r, 90)); // the network's gap (fake timers: no real wait)
             if (i >= lines.length) return c.close();
             c.enqueue(new TextEncoder().encode(lines[i++]));
           },

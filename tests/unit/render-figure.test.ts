@@ -87,10 +87,12 @@ describe('FigureView', () => {
   it('creates layers lazily, hides unused ones, accepts async layers, and disposes them', async () => {
     const { view, pose } = figure();
     const log: string[] = [];
+    let arrive = (): void => undefined;
+    const arrived = new Promise<void>((resolve) => (arrive = resolve));
     registerLayer({
       id: 'test-async',
       create: async (ctx) => {
-        await new Promise((r) => setTimeout(r, 5));
+        await arrived; // the layer's asset arrives when the test says so
         const object = new InstancedMesh(undefined, undefined, 1);
         return {
           object,
@@ -105,7 +107,10 @@ describe('FigureView', () => {
     expect(order.indexOf('skeleton')).toBeLessThan(order.indexOf('test-mode'));
     view.setLayers(['test-async']);
     expect(view.ready).toBe(false);
-    await new Promise((r) => setTimeout(r, 20));
+    await Promise.resolve();
+    expect(view.ready).toBe(false); // still waiting for its asset
+    arrive();
+    await view.whenSettled();
     expect(view.ready).toBe(true);
     expect(log).toHaveLength(1); // posed once on arrival
     view.setLayers(['sticks']);

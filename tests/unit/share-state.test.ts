@@ -2,7 +2,7 @@ import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 
 import fc from 'fast-check';
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 
 import { BUNDLED_CLIPS, bundledClipUrls, DEFAULT_CLIP } from '../../src/share/clips.ts';
 import {
@@ -396,11 +396,18 @@ describe('ShareStateSync', () => {
     expect(p.calls.map((c) => c.url)).toEqual(['https://h.example/app/?clip=02_01#t=2']);
   });
 
-  it('uses real timers by default', async () => {
-    const p = fakePage('https://h.example/app/');
-    const sync = new ShareStateSync(p.history, p.location, { delayMs: 5 });
-    sync.update({ view: 'markers' });
-    await new Promise((r) => setTimeout(r, 30));
-    expect(p.location.href).toBe('https://h.example/app/#view=markers');
+  it("uses the page's own timers by default, waiting delayMs", () => {
+    vi.useFakeTimers(); // they stand in for the page's setTimeout
+    try {
+      const p = fakePage('https://h.example/app/');
+      const sync = new ShareStateSync(p.history, p.location, { delayMs: 5 });
+      sync.update({ view: 'markers' });
+      vi.advanceTimersByTime(4);
+      expect(p.calls).toHaveLength(0);
+      vi.advanceTimersByTime(1);
+      expect(p.location.href).toBe('https://h.example/app/#view=markers');
+    } finally {
+      vi.useRealTimers();
+    }
   });
 });
