@@ -24,6 +24,7 @@ export function buildSkeleton(asf: AsfData): Skeleton {
   const lengths = new Float64Array(n);
   const axes = new Float64Array(9 * n);
   const dofs: Dof[][] = [asf.root.order.slice()];
+  const limits: Array<Array<[number, number]>> = [[]];
   const asfIndex = new Int32Array(n);
   parents[0] = -1;
   asfIndex[0] = -1;
@@ -46,6 +47,7 @@ export function buildSkeleton(asf: AsfData): Skeleton {
     lengths[i] = bone.length;
     eulerToMatrix(bone.axisOrder, bone.axis, axes, 9 * i);
     dofs.push(bone.dof.slice());
+    limits.push(bone.limits.length === bone.dof.length ? bone.limits.map(([a, b]) => [a, b] as [number, number]) : []);
     asfIndex[i] = bi;
   }
   const rootPosition = new Float64Array(asf.root.position);
@@ -62,6 +64,7 @@ export function buildSkeleton(asf: AsfData): Skeleton {
     indexOf: (name: string) => index.get(name) ?? -1,
     axes,
     dofs,
+    limits,
     rootPosition,
     asfIndex,
   };

@@ -39,6 +39,8 @@ export interface Skeleton {
   axes: Float64Array;
   /** Per bone, the AMC channels it reads, in file order (root: the :root `order`; empty: no motion). */
   dofs: Dof[][];
+  /** Per bone, the ASF `limits`: one [min, max] per channel of `dofs` (radians for rotations); empty if none. */
+  limits: Array<Array<[number, number]>>;
   /** Rest position of the root (ASF :root position), file units. */
   rootPosition: Float64Array;
   /** Index into AsfData.bones of each bone (-1 for the root): bone order may differ from ASF order

@@ -45,10 +45,12 @@ import {
   NEUTRAL_SHAPE,
   poseDualQuats,
   setBulge,
+  setSkinVolume,
   type SkinAsset,
   type SkinBulge,
   skinBulgeAtRest,
   type SkinFit,
+  VOLUME_INFLUENCES,
 } from '../skin/index.ts';
 import { MuscleClient } from '../workers/muscle-client.ts';
 import { ANATOMY_LAYER_ID } from './anatomy-layer.ts';
@@ -138,28 +140,32 @@ export function skinLayersOf(root: object): SkinLayer[] {
 
 // ---------------------------------------------------------------------------------- shader
 
-/** What the vertex shader reads per frame: the bones' dual quaternions and the muscles' pushes. */
+/** What the vertex shader reads per frame: the bones' dual quaternions, the joints' and the muscles' pushes. */
 export interface SkinUniforms {
   /** DQ_STRIDE floats per bone (2 vec4). */
   boneDq: { value: Float32Array };
+  /** The volume correction's push per bone (src/skin/volume.ts, SkinVolume.values), 4 to a vec4. */
+  jointPush: { value: Float32Array };
   /** One push per bulge slot (src/skin/bulge.ts), 4 to a vec4. */
   muscleBulge: { value: Float32Array };
 }
 
-/** vec4s holding `slots` bulge values (at least one: GLSL has no empty arrays). */
-const bulgeVec4s = (slots: number) => Math.max(1, Math.ceil(slots / 4));
+/** vec4s holding `slots` floats (at least one: GLSL has no empty arrays). */
+const vec4sFor = (slots: number) => Math.max(1, Math.ceil(slots / 4));
 
 /**
- * Injects the skinning into a three.js material's vertex shader: first the muscle bulge of
- * src/skin/bulge.ts displaceBind (the bind position pushed along its bind normal by the weighted
- * pushes of its muscles), then the dual-quaternion blend of src/skin/dq.ts skinPoints (pick the
+ * Injects the skinning into a three.js material's vertex shader: first src/skin/pose.ts displaceBind
+ * (the bind position pushed along its bind normal by the weighted pushes of its joints' volume
+ * correction and of its muscles' bulge), then the dual-quaternion blend of src/skin/dq.ts skinPoints (pick the
  * strongest bone's hemisphere, sum, normalise, then rotate and translate the position and rotate the
  * normal).
  */
 export function injectSkinning(material: Material, boneCount: number, uniforms: SkinUniforms, normals: boolean): void {
   const vec4s = uniforms.muscleBulge.value.length / 4;
+  const jointVec4s = uniforms.jointPush.value.length / 4;
   material.onBeforeCompile = (shader: WebGLProgramParametersWithUniforms) => {
     shader.uniforms.boneDq = uniforms.boneDq;
+    shader.uniforms.jointPush = uniforms.jointPush;
     shader.uniforms.muscleBulge = uniforms.muscleBulge;
     shader.vertexShader = shader.vertexShader
       .replace(
@@ -167,21 +173,22 @@ export function injectSkinning(material: Material, boneCount: number, uniforms: 
         `#include <common>
 attribute vec4 skinBones;
 attribute vec4 skinWeights;
+attribute vec2 volumeSlots;
+attribute vec2 volumeWeights;
 attribute vec2 bulgeSlots;
 attribute vec2 bulgeWeights;
 uniform vec4 boneDq[${2 * boneCount}];
+uniform vec4 jointPush[${jointVec4s}];
 uniform vec4 muscleBulge[${vec4s}];
 vec3 dqRotate(vec4 r, vec3 p) { return p + 2.0 * cross(r.xyz, cross(r.xyz, p) + r.w * p); }
-float bulgeOf(float slot) {
-  int s = int(slot + 0.5);
-  vec4 q = muscleBulge[s / 4];
-  int c = s - 4 * (s / 4);
-  return c == 0 ? q.x : c == 1 ? q.y : c == 2 ? q.z : q.w;
-}`,
+float pick(vec4 q, int c) { return c == 0 ? q.x : c == 1 ? q.y : c == 2 ? q.z : q.w; }
+float jointPushOf(float slot) { int s = int(slot + 0.5); return pick(jointPush[s / 4], s - 4 * (s / 4)); }
+float bulgeOf(float slot) { int s = int(slot + 0.5); return pick(muscleBulge[s / 4], s - 4 * (s / 4)); }`,
       )
       .replace(
         normals ? '#include <beginnormal_vertex>' : '#include <begin_vertex>',
-        `vec3 bulged = position + normal * (bulgeWeights.x * bulgeOf(bulgeSlots.x) + bulgeWeights.y * bulgeOf(bulgeSlots.y));
+        `float volumePush = volumeWeights.x * jointPushOf(volumeSlots.x) + volumeWeights.y * jointPushOf(volumeSlots.y);
+vec3 bulged = position + normal * (volumePush + bulgeWeights.x * bulgeOf(bulgeSlots.x) + bulgeWeights.y * bulgeOf(bulgeSlots.y));
 vec4 dqPivot = boneDq[int(skinBones.x) * 2];
 vec4 dqReal = vec4(0.0);
 vec4 dqDual = vec4(0.0);
@@ -210,13 +217,15 @@ vec3 dqMove = 2.0 * (dqReal.w * dqDual.xyz - dqDual.w * dqReal.xyz + cross(dqRea
   material.customProgramCacheKey = () => `sinew-skin-dq-${boneCount}-${vec4s}-${normals ? 'n' : 'p'}`;
 }
 
-/** The skin's geometry: bind positions and normals (the CPU's, src/skin/fit.ts), bones, bulge binding. */
+/** The skin's geometry: bind positions and normals (the CPU's, src/skin/fit.ts), bones, volume and bulge binding. */
 function skinGeometry(fit: SkinFit, bulge: SkinBulge | null): BufferGeometry {
   const g = new BufferGeometry();
   g.setAttribute('position', new BufferAttribute(fit.bind, 3));
   g.setAttribute('normal', new BufferAttribute(fit.normals, 3));
   g.setAttribute('skinBones', new BufferAttribute(fit.bones, 4));
   g.setAttribute('skinWeights', new BufferAttribute(fit.weights, 4));
+  g.setAttribute('volumeSlots', new BufferAttribute(fit.volume.slots, VOLUME_INFLUENCES));
+  g.setAttribute('volumeWeights', new BufferAttribute(fit.volume.weights, VOLUME_INFLUENCES));
   const n = BULGE_INFLUENCES * fit.vertexCount;
   g.setAttribute('bulgeSlots', new BufferAttribute(bulge?.slots ?? new Uint16Array(n), BULGE_INFLUENCES));
   g.setAttribute('bulgeWeights', new BufferAttribute(bulge?.weights ?? new Float32Array(n), BULGE_INFLUENCES));
@@ -274,7 +283,8 @@ export class SkinLayer implements FigureLayer {
     const slots = muscles ? muscles.system.elements.length : 0;
     this.uniforms = {
       boneDq: { value: new Float32Array(DQ_STRIDE * n) },
-      muscleBulge: { value: new Float32Array(4 * bulgeVec4s(slots)) },
+      jointPush: { value: new Float32Array(4 * vec4sFor(n)) },
+      muscleBulge: { value: new Float32Array(4 * vec4sFor(slots)) },
     };
     this.world = muscles ? new Float32Array(muscles.system.inputLength) : null;
     this.bulge = muscles ? skinBulgeFor(fit, muscles) : null;
@@ -345,6 +355,8 @@ export class SkinLayer implements FigureLayer {
     this.lastPose = pose;
     const fit = this.fit;
     poseDualQuats(pose, fit.bindRotations, fit.bindOffsets, fit.skeleton.boneCount, this.uniforms.boneDq.value);
+    setSkinVolume(fit.volume, pose);
+    this.uniforms.jointPush.value.set(fit.volume.values);
     if (!this.muscles || !this.world || this.shownMuscleLayer()) return;
     // No muscle layer drawn with the skin: the skin asks for the muscles itself (never waits).
     if (!this.client) {

@@ -14,8 +14,9 @@
 // its belly's thickness (the largest ring semi-axis b, across the path and across a fan's sheet) since
 // the rest pose, within +-BULGE_LIMIT; and per vertex
 //   bind' = bind + n * sum_k weight_k d_(slot_k)
-// with n the vertex's bind normal, before the dual-quaternion blend (src/skin/dq.ts). The CPU
-// reference (displaceBind below) and the vertex shader (src/render/skin-layer.ts) apply exactly this.
+// with n the vertex's bind normal, before the dual-quaternion blend (src/skin/dq.ts), together with the
+// volume correction's push (src/skin/volume.ts). The CPU reference (displaceBind, src/skin/pose.ts)
+// and the vertex shader (src/render/skin-layer.ts) apply exactly this.
 //
 // Layout (one fact, one place): slots/weights hold BULGE_INFLUENCES per vertex (unused: weight 0),
 // values one float per slot, muscles the muscle system's index of each slot.
@@ -240,20 +241,4 @@ export function vertexPush(bulge: SkinBulge, v: number): number {
     push += weights[i] * values[slots[i]];
   }
   return push;
-}
-
-/** bind' = bind + n * vertexPush for every vertex, into out (3 per vertex). No allocation. */
-export function displaceBind(
-  bind: ArrayLike<number>,
-  normals: ArrayLike<number>,
-  bulge: SkinBulge,
-  count: number,
-  out: Float32Array,
-): void {
-  for (let v = 0; v < count; v++) {
-    const push = vertexPush(bulge, v);
-    out[3 * v] = bind[3 * v] + normals[3 * v] * push;
-    out[3 * v + 1] = bind[3 * v + 1] + normals[3 * v + 1] * push;
-    out[3 * v + 2] = bind[3 * v + 2] + normals[3 * v + 2] * push;
-  }
 }

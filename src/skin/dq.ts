@@ -122,7 +122,7 @@ export function skinPoints(
       dz += s * dq[b + 6];
       dw += s * dq[b + 7];
     }
-    const inv = 1 / Math.hypot(rx, ry, rz, rw);
+    const inv = 1 / Math.sqrt(rx * rx + ry * ry + rz * rz + rw * rw); // (Math.hypot is several times slower)
     rx *= inv;
     ry *= inv;
     rz *= inv;

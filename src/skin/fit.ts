@@ -48,6 +48,7 @@ import type { Skeleton, Units } from '../kinematics/types.ts';
 import { SKIN_INFLUENCES, type SkinAsset } from './asset.ts';
 import { vertexNormals } from './mesh.ts';
 import { blendShape, type BodyShape, NEUTRAL_SHAPE } from './shape.ts';
+import { bindSkinVolume, type SkinVolume } from './volume.ts';
 
 export interface UnsupportedSkin {
   supported: false;
@@ -78,6 +79,8 @@ export interface SkinFit {
   subjectScale: number;
   /** Pose units per metre. */
   perMetre: number;
+  /** The volume-preserving correction's joint models and vertex weights (src/skin/volume.ts). */
+  volume: SkinVolume;
 }
 
 type Kind = 'root' | 'exact' | 'uniform' | 'follow';
@@ -218,7 +221,7 @@ class Fitter {
       bind[3 * v + 2] = z;
     }
     const jointList = this.fittedJoints(pelvis, F);
-    return {
+    const fit: Omit<SkinFit, 'volume'> = {
       supported: true,
       skeleton: this.skeleton,
       units: this.units,
@@ -236,6 +239,7 @@ class Fitter {
       subjectScale: this.k,
       perMetre: this.perMetre,
     };
+    return { ...fit, volume: bindSkinVolume(fit) };
   }
 
   /** k: ASF over rig lengths of thigh, shank, upper arm and forearm, both sides (as the bone fit). */

@@ -9,3 +9,4 @@ export * from './mesh.ts';
 export * from './pose.ts';
 export * from './shape.ts';
 export * from './skin-muscles.ts';
+export * from './volume.ts';

@@ -3,9 +3,10 @@
 // without allocating.
 
 import type { Pose } from '../kinematics/types.ts';
-import { displaceBind, type SkinBulge } from './bulge.ts';
+import { type SkinBulge, vertexPush } from './bulge.ts';
 import { DQ_STRIDE, poseDualQuats, skinPoints } from './dq.ts';
 import type { SkinFit } from './fit.ts';
+import { setSkinVolume, type SkinVolume, volumePush } from './volume.ts';
 
 export interface SkinPose {
   /** Bone dual quaternions, DQ_STRIDE per skeleton bone. */
@@ -14,7 +15,7 @@ export interface SkinPose {
   positions: Float32Array;
   /** Where the skin's rig puts the joints of fit.jointBones, 3 each. */
   joints: Float32Array;
-  /** Bind positions moved by the muscle bulge (src/skin/bulge.ts), 3 per vertex. */
+  /** Bind positions moved by the volume correction and the muscle bulge, 3 per vertex. */
   bulged: Float32Array;
 }
 
@@ -27,15 +28,15 @@ export function createSkinPose(fit: SkinFit): SkinPose {
   };
 }
 
-/** Poses the skin; with a bulge, its current values (setBulge) move the bind positions first. */
+/**
+ * Poses the skin: the volume correction for this pose (src/skin/volume.ts) and, with a bulge, its
+ * current values (setBulge) move the bind positions first.
+ */
 export function updateSkinPose(fit: SkinFit, pose: Pose, out: SkinPose, bulge?: SkinBulge): SkinPose {
   poseDualQuats(pose, fit.bindRotations, fit.bindOffsets, fit.skeleton.boneCount, out.dq);
-  let bind: Float32Array = fit.bind;
-  if (bulge) {
-    displaceBind(fit.bind, fit.normals, bulge, fit.vertexCount, out.bulged);
-    bind = out.bulged;
-  }
-  skinPoints(bind, fit.bones, fit.weights, out.dq, fit.vertexCount, out.positions);
+  setSkinVolume(fit.volume, pose);
+  displaceBind(fit.bind, fit.normals, fit.volume, bulge ?? null, fit.vertexCount, out.bulged);
+  skinPoints(out.bulged, fit.bones, fit.weights, out.dq, fit.vertexCount, out.positions);
   // Each joint rides rigidly on the bone whose end it is (one influence, weight 1).
   for (let j = 0; j < fit.jointBones.length; j++) {
     jointBone[0] = fit.jointBones[j]!;
@@ -53,3 +54,23 @@ export function updateSkinPose(fit: SkinFit, pose: Pose, out: SkinPose, bulge?: 
 
 const jointBone = new Uint8Array(4);
 const ONE = new Float32Array([1, 0, 0, 0]);
+
+/**
+ * bind' = bind + n * (volumePush + vertexPush) for every vertex, into out (3 per vertex): the volume
+ * correction and the muscle bulge, along the bind normal. The vertex shader does the same. No allocation.
+ */
+export function displaceBind(
+  bind: ArrayLike<number>,
+  normals: ArrayLike<number>,
+  volume: SkinVolume,
+  bulge: SkinBulge | null,
+  count: number,
+  out: Float32Array,
+): void {
+  for (let v = 0; v < count; v++) {
+    const push = volumePush(volume, v) + (bulge ? vertexPush(bulge, v) : 0);
+    out[3 * v] = bind[3 * v] + normals[3 * v] * push;
+    out[3 * v + 1] = bind[3 * v + 1] + normals[3 * v + 1] * push;
+    out[3 * v + 2] = bind[3 * v + 2] + normals[3 * v + 2] * push;
+  }
+}

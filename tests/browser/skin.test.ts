@@ -1,7 +1,8 @@
 // The skin in the real player (software WebGL), on a bare page (tests/browser/pages/skin.html):
 // 'skin' and 'x-ray' from the front and the side, at the ASF rest pose and on a salsa frame (60_01),
 // against committed reference images (tests/browser/reference/skin-*.png, x-ray-*.png); the vertex shader's
-// skinning against the CPU reference (src/skin/pose.ts) drawn with the same camera; the skin follows
+// skinning (volume correction and bulge included) against the CPU reference (src/skin/pose.ts) drawn
+// with the same camera; the skin follows
 // the muscles' bulge in both views; picking in x-ray reaches the bones and muscles under the skin;
 // the body-shape attributes change the silhouette; a non-CMU skeleton gets the 'skin' notice.
 //
@@ -135,6 +136,8 @@ describe('the skin in the player', () => {
       // Both lifted by the muscles' bulge (src/skin/bulge.ts) by the same formula: it moved the skin.
       expect(r.bulgeMuscles).toBeGreaterThan(200);
       expect(r.bulgeMoved).toBeGreaterThan(0.003);
+      // And by the volume correction (src/skin/volume.ts), the same on both sides.
+      expect(r.volumeMoved).toBeGreaterThan(0.003);
     } finally {
       await page.close();
     }

@@ -1,6 +1,6 @@
 // The skin (src/skin): the asset is what scripts/build-skin.ts builds; fitted to every shared CMU
 // skeleton its rig joints sit on the ASF joints (rest and frames), the FK joint centres lie inside it,
-// the bones mostly inside it, and its volume stays near the modelled body's while it moves.
+// the bones mostly inside it, and its volume stays within 3 % of its rest volume while it moves.
 
 import { readdirSync, readFileSync } from 'node:fs';
 
@@ -158,36 +158,46 @@ describe('skin fitted to every shared CMU skeleton', () => {
     }
   });
 
-  it('keeps its volume near the modelled body on every checked frame, the rest pose included', () => {
-    // The reference is the body as modelled: MakeHuman's mesh in its own A-pose (the bind mesh, fitted
-    // to the subject, undeformed). CMU's T-pose rest is itself a deformation of it: raising the arms
-    // by 45 degrees opens the armpits, and the skin spanning them encloses 4-5 % more (as much with
-    // every vertex on its strongest bone alone: it is the pose, not the blend).
+  it('keeps its rest volume within 3 % on every checked frame of every shared clip', () => {
+    // Rest volume: the skin at the ASF rest pose, where the volume correction (src/skin/volume.ts) is
+    // zero. Without the correction (its joint models zeroed) the same frames change by up to 10 %: the
+    // folds of deep knee, hip and trunk flexion (61_08, 49_02) and the armpits of raised arms.
     const report: string[] = [];
     let worst = 0,
       worstAt = '',
-      worstRest = 0;
+      worstPlain = 0,
+      frames = 0;
     for (const s of subjects) {
       const fit = fitOf(s);
+      const plainFit: SkinFit = {
+        ...fit,
+        volume: { ...fit.volume, coefficients: new Float64Array(fit.volume.coefficients.length) },
+      };
       const skin = createSkinPose(fit);
-      const body = closedMeshVolume(fit.bind, fit.triangles);
+      const plain = createSkinPose(fit);
+      let rest = 0;
       for (const { label, pose } of poses(s, 8)) {
-        updateSkinPose(fit, pose, skin);
-        const change = Math.abs(closedMeshVolume(skin.positions, fit.triangles) / body - 1);
-        if (label === 'rest') worstRest = Math.max(worstRest, change);
+        const volume = closedMeshVolume(updateSkinPose(fit, pose, skin).positions, fit.triangles);
+        const plainVolume = closedMeshVolume(updateSkinPose(plainFit, pose, plain).positions, fit.triangles);
+        if (label === 'rest') {
+          rest = volume;
+          expect(plainVolume).toBe(volume); // no correction at rest
+          continue;
+        }
+        frames++;
+        const change = Math.abs(volume / rest - 1);
+        worstPlain = Math.max(worstPlain, Math.abs(plainVolume / rest - 1));
         if (change > worst) [worst, worstAt] = [change, `${s.dir} ${label}`];
       }
-      report.push(`${s.dir} ${(body * 1000).toFixed(1)} L`);
+      report.push(`${s.dir} ${(rest * 1000).toFixed(1)} L`);
     }
     console.log(
-      `skin volume: largest change from the modelled body ${(worst * 100).toFixed(2)} % (${worstAt}), ` +
-        `at CMU's rest pose ${(worstRest * 100).toFixed(2)} % (bodies ${report.join(', ')})`,
+      `skin volume over ${frames} frames: largest change from rest ${(worst * 100).toFixed(2)} % (${worstAt}), ` +
+        `${(worstPlain * 100).toFixed(2)} % without the correction (rest volumes ${report.join(', ')})`,
     );
-    // Measured: 5.7 % at most (49_08 cartwheel, arms overhead: the armpits open further), 5.3 % the
-    // other way at the deepest knee and hip flexion (61_08, thigh and calf skin pressed together),
-    // 3.8-5.1 % at the T-pose; within 3 % where the arms hang (walks, runs, salsa).
     expect(worst).toBeGreaterThan(0);
-    expect(worst).toBeLessThan(0.06);
+    expect(worst).toBeLessThan(0.03);
+    expect(worstPlain).toBeGreaterThan(0.05); // what there was to correct
   });
 
   it('holds the bone surfaces inside except where anatomy brings them to the surface', () => {

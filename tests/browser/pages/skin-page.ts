@@ -2,8 +2,8 @@
 // - Player mode (default): a bare <sinew-player> showing `view` (skin | x-ray) from `cam`, on the
 //   salsa lead 60_01 or, with rest=1, a two-frame motion of zeros (the ASF rest pose).
 // - gpu=1&frame=N: no player. The same frame of 60_01 drawn twice with the same camera: the skin
-//   layer's mesh skinned and lifted by the muscles' bulge in the vertex shader, and a plain mesh of
-//   the CPU reference's positions (src/skin/pose.ts, the same bulge), both as depth;
+//   layer's mesh skinned, volume-corrected and lifted by the muscles' bulge in the vertex shader, and
+//   a plain mesh of the CPU reference's positions (src/skin/pose.ts, the same pushes), both as depth;
 //   window.skinCompare gets the pixel statistics (and how far the bulge moved the skin).
 import '../../../src/embed/sinew-player.ts';
 
@@ -32,7 +32,7 @@ import {
   skinFitFor,
   SkinLayer,
 } from '../../../src/render/skin-layer.ts';
-import { createSkinPose, NEUTRAL_SHAPE, updateSkinPose } from '../../../src/skin/index.ts';
+import { createSkinPose, NEUTRAL_SHAPE, updateSkinPose, volumePush } from '../../../src/skin/index.ts';
 import { restMotion } from './rest-motion.ts';
 
 registerAnatomyViews({ bonesUrl: '/anatomy/myosuite-bones.bin', modelUrl: '/anatomy/myofullbody.json' });
@@ -49,6 +49,8 @@ export interface SkinCompare {
   /** Largest distance (m) a CPU vertex moved with the bulge, and the muscles the skin follows. */
   bulgeMoved: number;
   bulgeMuscles: number;
+  /** Largest push (m) of the volume correction at this frame (src/skin/volume.ts). */
+  volumeMoved: number;
 }
 
 async function compareGpuCpu(frame: number): Promise<SkinCompare> {
@@ -85,6 +87,8 @@ async function compareGpuCpu(frame: number): Promise<SkinCompare> {
   gpuMesh.frustumCulled = false;
   const cpu = updateSkinPose(fit, pose, createSkinPose(fit), layer.bulge!);
   const plain = updateSkinPose(fit, pose, createSkinPose(fit)).positions;
+  let volumeMoved = 0;
+  for (let v = 0; v < fit.vertexCount; v++) volumeMoved = Math.max(volumeMoved, Math.abs(volumePush(fit.volume, v)));
   let bulgeMoved = 0;
   for (let v = 0; v < plain.length; v += 3)
     bulgeMoved = Math.max(
@@ -145,6 +149,7 @@ async function compareGpuCpu(frame: number): Promise<SkinCompare> {
     meanDiff: both ? sum / both : 255,
     bulgeMoved,
     bulgeMuscles: layer.bulge!.muscles.length,
+    volumeMoved,
   };
 }
 
