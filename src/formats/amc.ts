@@ -357,6 +357,27 @@ class FrameBuffer {
   }
 }
 
+/**
+ * What the frame readers share: the text and its file, the channel layout, the frames so far, each
+ * channel's scale to radians, and the line being read (set by at() before each call that may fail).
+ */
+interface Scan {
+  readonly text: string;
+  readonly fileName: string;
+  readonly ch: Channels;
+  readonly frames: FrameBuffer;
+  readonly channelScale: Float64Array;
+  line: number;
+  lineStart: number;
+}
+
+/** The scan, now on `line` (starting at offset `lineStart`): readFrames keeps both in locals. */
+function at(s: Scan, line: number, lineStart: number): Scan {
+  s.line = line;
+  s.lineStart = lineStart;
+  return s;
+}
+
 /** Reads every frame into `frames`; a frame cut off at the end of the file is dropped (noted in frames). */
 function readFrames(
   text: string,
@@ -369,6 +390,7 @@ function readFrames(
   const n = text.length;
   const channelScale = new Float64Array(ch.channelCount);
   for (let k = 0; k < ch.channelCount; k++) channelScale[k] = ch.rotationChannel[k] ? angleScale : 1;
+  const scan: Scan = { text, fileName, ch, frames, channelScale, line: cur.line, lineStart: cur.lineStart };
   const entryCount = ch.entryNames.length;
   // The entry that followed each entry last time (files repeat one bone order), so most names are
   // matched in place by comparing characters, without slicing a string.
@@ -398,28 +420,25 @@ function readFrames(
         const end = digitsEnd(text, pos);
         // A frame-number line, unless the token goes on with letters (a bone name such as `1hand`).
         if (isTokenEnd(charAt(text, end))) {
-          pos = frameNumberLine(text, tokenStart, end, line, lineStart, frames, fileName);
+          pos = frameNumberLine(at(scan, line, lineStart), tokenStart, end);
           previous = entryCount;
           continue;
         }
       }
       if (c === CH_COLON) {
         throw scanFailure(
-          text,
-          fileName,
-          line,
-          lineStart,
+          at(scan, line, lineStart),
           pos,
           'unexpected-token',
           `header keyword '${tokenAt(text, pos)}' after the first frame`,
         );
       }
-      const e = boneEntry(text, tokenStart, nextAfter[previous], line, lineStart, ch, frames, fileName);
+      const e = boneEntry(at(scan, line, lineStart), tokenStart, nextAfter[previous]);
       nextAfter[previous] = e;
       previous = e;
       pos = tokenStart + ch.entryNames[e].length;
-      pos = boneValues(text, pos, e, tokenStart, line, lineStart, ch, frames, channelScale, fileName);
-      lineRest(text, pos, e, tokenStart, line, lineStart, ch, fileName);
+      pos = boneValues(scan, pos, e, tokenStart);
+      lineRest(scan, pos, e, tokenStart);
     }
     cur.line = line;
     // End of text: a last frame with fewer bones than the one before was cut off.
@@ -439,15 +458,8 @@ function readFrames(
 }
 
 /** A frame-number line whose digits span tokenStart..end: checks it and starts the frame; returns its end. */
-function frameNumberLine(
-  text: string,
-  tokenStart: number,
-  end: number,
-  line: number,
-  lineStart: number,
-  frames: FrameBuffer,
-  fileName: string,
-): number {
+function frameNumberLine(s: Scan, tokenStart: number, end: number): number {
+  const { text, frames, lineStart } = s;
   const pos = skipBlanks(text, end);
   let problem = '';
   let code: ParseErrorCode = 'bad-frame-number';
@@ -467,23 +479,14 @@ function frameNumberLine(
   if (problem === '' && f >= 0 && num <= frames.numbers[f]) {
     problem = `frame number ${num} does not follow frame ${frames.numbers[f]} (frame numbers must increase)`;
   }
-  if (problem !== '')
-    throw new ScanFailure(fail(fileName, line, lineStart, tokenStart, code, problem), false, lineEnd(text, pos));
-  frames.start(num, line);
+  if (problem !== '') throw scanFailure(s, tokenStart, code, problem, false, pos);
+  frames.start(num, s.line);
   return pos;
 }
 
 /** The entry a bone line names (checking `guess`, the entry that followed last time, in place first). */
-function boneEntry(
-  text: string,
-  tokenStart: number,
-  guess: number,
-  line: number,
-  lineStart: number,
-  ch: Channels,
-  frames: FrameBuffer,
-  fileName: string,
-): number {
+function boneEntry(s: Scan, tokenStart: number, guess: number): number {
+  const { text, ch, frames } = s;
   let e = guess;
   if (e >= 0) {
     const name = ch.entryNames[e];
@@ -498,10 +501,7 @@ function boneEntry(
       if (/^[-+.]?[0-9]/.test(name)) {
         // A number where a frame number or bone name belongs (e.g. a negative frame number).
         throw scanFailure(
-          text,
-          fileName,
-          line,
-          lineStart,
+          s,
           tokenStart,
           'bad-frame-number',
           `expected a frame number or a bone name, found '${tokenAt(text, tokenStart)}'`,
@@ -511,15 +511,12 @@ function boneEntry(
       }
       // A name cut short at the very end of the file is a truncated frame, not a stranger.
       const cutShort = ch.entryNames.some((nm) => nm.length > name.length && nm.startsWith(name));
-      throw new ScanFailure(unknownBones(text, tokenStart, lineStart, line, ch, fileName), cutShort, failLineEnd);
+      throw new ScanFailure(unknownBones(s, tokenStart), cutShort, failLineEnd);
     }
     e = found;
     if (frames.frame < 0) {
       throw scanFailure(
-        text,
-        fileName,
-        line,
-        lineStart,
+        s,
         tokenStart,
         'bad-frame-number',
         `bone '${name}' comes before the first frame number`,
@@ -530,10 +527,7 @@ function boneEntry(
   }
   if (frames.stamp[e] === frames.frame) {
     throw scanFailure(
-      text,
-      fileName,
-      line,
-      lineStart,
+      s,
       tokenStart,
       'duplicate-bone',
       `bone '${ch.entryNames[e]}' appears twice in frame ${frames.numbers[frames.frame]}`,
@@ -545,18 +539,8 @@ function boneEntry(
 }
 
 /** Reads entry e's values from `pos` into the current frame; returns the offset after the last. */
-function boneValues(
-  text: string,
-  pos: number,
-  e: number,
-  tokenStart: number,
-  line: number,
-  lineStart: number,
-  ch: Channels,
-  frames: FrameBuffer,
-  channelScale: Float64Array,
-  fileName: string,
-): number {
+function boneValues(s: Scan, pos: number, e: number, tokenStart: number): number {
+  const { text, ch, frames, channelScale } = s;
   const n = text.length;
   const count = ch.entryDofs[e];
   const base = ch.entryOffset[e];
@@ -567,10 +551,7 @@ function boneValues(
     const c = pos < n ? text.charCodeAt(pos) : -1;
     if (c === -1 || c === CH_LF || c === CH_HASH) {
       throw scanFailure(
-        text,
-        fileName,
-        line,
-        lineStart,
+        s,
         tokenStart,
         'value-count',
         `bone '${ch.entryNames[e]}' has ${count} dofs but ${k} value${k === 1 ? '' : 's'}`,
@@ -609,21 +590,14 @@ function boneValues(
     } else {
       v = scanNumber(text, pos);
       if (scanned.status !== SCAN_OK) {
-        throw new ScanFailure(
-          numberError(fileName, line, lineStart, text, pos, scanned.status, ch.entryNames[e], k),
-          true,
-          lineEnd(text, pos),
-        );
+        throw new ScanFailure(numberError(s, pos, scanned.status, ch.entryNames[e], k), true, lineEnd(text, pos));
       }
       p = scanned.end;
     }
     const scaled = v * channelScale[base + k];
     if (scaled > FLOAT32_MAX || scaled < -FLOAT32_MAX) {
       throw scanFailure(
-        text,
-        fileName,
-        line,
-        lineStart,
+        s,
         pos,
         'bad-number',
         `value ${k + 1} of bone '${ch.entryNames[e]}' (${excerpt(text.slice(pos, p))}) is too large for motion data`,
@@ -636,43 +610,20 @@ function boneValues(
 }
 
 /** After entry e's values nothing but blanks or a comment may follow on the line. */
-function lineRest(
-  text: string,
-  pos: number,
-  e: number,
-  tokenStart: number,
-  line: number,
-  lineStart: number,
-  ch: Channels,
-  fileName: string,
-): void {
+function lineRest(s: Scan, pos: number, e: number, tokenStart: number): void {
+  const { text, ch } = s;
   pos = skipBlanks(text, pos);
   if (pos >= text.length) return;
   const c = text.charCodeAt(pos);
   if (c === CH_LF || c === CH_HASH) return;
   const count = ch.entryDofs[e];
   const extra = countValues(text, pos);
-  throw new ScanFailure(
-    extra > 0
-      ? fail(
-          fileName,
-          line,
-          lineStart,
-          tokenStart,
-          'value-count',
-          `bone '${ch.entryNames[e]}' has ${count} dofs but ${count + extra} values`,
-        )
-      : fail(
-          fileName,
-          line,
-          lineStart,
-          pos,
-          'unexpected-token',
-          `unexpected '${tokenAt(text, pos)}' after the values of bone '${ch.entryNames[e]}'`,
-        ),
-    false,
-    lineEnd(text, pos),
-  );
+  if (extra > 0) {
+    const detail = `bone '${ch.entryNames[e]}' has ${count} dofs but ${count + extra} values`;
+    throw scanFailure(s, tokenStart, 'value-count', detail, false, pos);
+  }
+  const detail = `unexpected '${tokenAt(text, pos)}' after the values of bone '${ch.entryNames[e]}'`;
+  throw scanFailure(s, pos, 'unexpected-token', detail);
 }
 
 // ---- Warnings about what was recovered ----
@@ -725,21 +676,22 @@ function tokenEnd(text: string, p: number): number {
 }
 
 /**
- * A ScanFailure for `detail` at offset `at` of the line that starts at `lineStart`; `truncatable`
- * as ScanFailure says, and the failing line is the one holding `endFrom` (default `at`).
+ * A ScanFailure for `detail` at offset `at` of the scan's current line; `truncatable` as ScanFailure
+ * says, and the failing line is the one holding `endFrom` (default `at`).
  */
 function scanFailure(
-  text: string,
-  file: string,
-  line: number,
-  lineStart: number,
+  s: Scan,
   at: number,
   code: ParseErrorCode,
   detail: string,
   truncatable = false,
   endFrom = at,
 ): ScanFailure {
-  return new ScanFailure(fail(file, line, lineStart, at, code, detail), truncatable, lineEnd(text, endFrom));
+  return new ScanFailure(
+    fail(s.fileName, s.line, s.lineStart, at, code, detail),
+    truncatable,
+    lineEnd(s.text, endFrom),
+  );
 }
 
 function fail(
@@ -803,20 +755,11 @@ function countValues(text: string, pos: number): number {
   }
 }
 
-function numberError(
-  file: string,
-  line: number,
-  lineStart: number,
-  text: string,
-  pos: number,
-  status: number,
-  bone: string,
-  k: number,
-): ParseError {
-  const tok = tokenAt(text, pos);
+function numberError(s: Scan, pos: number, status: number, bone: string, k: number): ParseError {
+  const tok = tokenAt(s.text, pos);
   const which = `value ${k + 1} of bone '${bone}'`;
   const error = (code: ParseErrorCode, detail: string, at: number): ParseError =>
-    fail(file, line, lineStart, at, code, detail);
+    fail(s.fileName, s.line, s.lineStart, at, code, detail);
   if (status === SCAN_OVERFLOW) return error('bad-number', `${which} (${tok}) is too large for a number`, pos);
   const lower = tok.toLowerCase().replace(/^[-+]/, '');
   const nonFinite = lower.startsWith('nan') || lower.startsWith('inf');
@@ -830,14 +773,8 @@ function numberError(
  * Builds the error for bone names the skeleton lacks, naming every such bone in the file (scanning the
  * rest of it on this error path only, up to 13 names) and where the first one is.
  */
-function unknownBones(
-  text: string,
-  tokenStart: number,
-  lineStart: number,
-  line: number,
-  ch: Channels,
-  fileName: string,
-): ParseError {
+function unknownBones(s: Scan, tokenStart: number): ParseError {
+  const { text, ch, lineStart } = s;
   const strangers: string[] = [];
   for (let p = lineStart; p < text.length && strangers.length <= 12; p = lineEnd(text, p) + 1) {
     const start = skipBlanks(text, p);
@@ -854,5 +791,5 @@ function unknownBones(
       .join(', ') + (strangers.length > 12 ? ', ...' : '');
   const detail =
     strangers.length === 1 ? `bone ${list} is not in ${ch.skeleton}` : `bones ${list} are not in ${ch.skeleton}`;
-  return new ParseError(fileName, line, tokenStart - lineStart + 1, 'unknown-bone', detail);
+  return new ParseError(s.fileName, s.line, tokenStart - lineStart + 1, 'unknown-bone', detail);
 }
