@@ -1,5 +1,6 @@
 // The muscle set Sinew draws: every muscle of the MyoSuite body model with its readable name, group and
-// the constants its shape is built from, derived from the model's own numbers (nothing tuned by hand).
+// the constants its shape is built from, derived from the model's own numbers and measured volumes
+// (nothing tuned by hand).
 // Built once per model; plain data and typed arrays, so it goes to a worker by structured clone.
 //
 // Per muscle (MuJoCo documentation, "Modeling: Muscles"; gainprm = [range0 range1 force ...]):
@@ -10,11 +11,27 @@
 //   torso's, whose lengthrange spans far more than range1 - range0 of fibre length), the muscle has no
 //   rigid tendon (LT = 0, the fibres are the whole path) and L0 = lengthrange1 / range1: the shortest
 //   optimal fibre length that keeps the longest actuator length inside the operating range.
-//   V  = F0 * L0 / SIGMA                                        belly volume: PCSA = F0 / SIGMA (the
-//        relation Rajagopal et al. 2016 used to set F0 from measured volumes, PCSA = V / L0)
+//   V  = the measured volume where there is one (the lower limb's, Handsfield et al. 2014:
+//        muscle-volumes.ts; a measured muscle's parts share it in proportion to their F0, i.e. PCSA),
+//        else F0 * L0 / SIGMA: PCSA = F0 / SIGMA, the relation Rajagopal et al. 2016 used to set F0
+//        from those very volumes (PCSA = V / L0). The measured volume comes first because MuJoCo's L0
+//        is not always the source model's fibre length: where the model's operating range was clipped
+//        (vastus lateralis: range1 = 1.8) it is longer (0.173 m against Rajagopal's 0.099 m), and
+//        F0 L0 / SIGMA twice the measured 857 cm^3.
+//   TF = LT * L0 / (LT + L0)                                    free tendon, the cords drawn at the
+//        belly's ends. A Hill model's LT is the free tendon AND the aponeurosis (Zajac 1989): in a
+//        pennate muscle the fibres run obliquely between aponeuroses that span the fleshy belly, so the
+//        belly is the path minus the free tendon only, far longer than the fibres. The model gives LT
+//        but not how it splits (nor pennation angles), so it is split in the proportion the unit
+//        itself has at rest, free tendon : aponeurosis = L0 : LT (a modelling choice, not a
+//        measurement): a long-fibred muscle (L0 >> LT: sartorius, the forearm flexors) keeps its LT
+//        as free tendon, a short-fibred one with a long LT (soleus, vastus, tibialis anterior: the
+//        short-fibred pennate muscles, Lieber & Friden 2000, Muscle Nerve 23:1647) has most of it as
+//        aponeurosis inside a belly that spans most of its path.
 //   rT = sqrt(F0 / (pi * SIGMA_T))                              tendon radius: the tendon's cross-section
 //        carries F0 at SIGMA_T (Zajac 1989)
 import type { BodyModel, ModelMuscle } from '../anatomy/body-model.ts';
+import { type MeasuredVolume, measuredVolume } from './muscle-volumes.ts';
 import { describeMuscle, type MuscleModelKind, type MuscleRegion, splitSide } from './myo-names.ts';
 
 /**
@@ -50,7 +67,7 @@ export const PARAM = {
   fibreLength: 0,
   /** Rigid tendon length LT. */
   tendonLength: 1,
-  /** Belly volume V = F0 L0 / SIGMA. */
+  /** Belly volume V (measured, else F0 L0 / SIGMA). */
   volume: 2,
   /** Tendon cord radius rT. */
   tendonRadius: 3,
@@ -61,30 +78,39 @@ export const PARAM = {
   /** Neighbours in the muscle's fan (indices into the set), -1 at the ends / for single muscles. */
   prev: 6,
   next: 7,
+  /** Free tendon length TF: the part of LT outside the belly (the tendon cords drawn at the ends). */
+  freeTendonLength: 8,
 } as const;
-export const PARAM_STRIDE = 8;
+export const PARAM_STRIDE = 9;
 
 export interface MuscleSet {
   muscles: MuscleInfo[];
   params: Float64Array;
 }
 
-/** L0, LT, V and rT of one model muscle (see the header for the formulas). */
-export function muscleConstants(m: Pick<ModelMuscle, 'force' | 'range' | 'lengthrange'>): {
+export interface MuscleConstants {
   fibreLength: number;
   tendonLength: number;
+  freeTendonLength: number;
   volume: number;
   tendonRadius: number;
-} {
+}
+
+/** L0, LT, TF, V and rT of one model muscle (see the header); `volume`: a measured V instead of F0 L0 / SIGMA. */
+export function muscleConstants(
+  m: Pick<ModelMuscle, 'force' | 'range' | 'lengthrange'>,
+  volume = Number.NaN,
+): MuscleConstants {
   let fibreLength = (m.lengthrange[1] - m.lengthrange[0]) / (m.range[1] - m.range[0]);
   let tendonLength = m.lengthrange[0] - m.range[0] * fibreLength;
   if (tendonLength < 0) {
     tendonLength = 0;
     fibreLength = m.lengthrange[1] / m.range[1];
   }
-  const volume = (m.force * fibreLength) / SPECIFIC_TENSION_PA;
+  const V = Number.isNaN(volume) ? (m.force * fibreLength) / SPECIFIC_TENSION_PA : volume;
+  const freeTendonLength = tendonLength > 0 ? (tendonLength * fibreLength) / (tendonLength + fibreLength) : 0;
   const tendonRadius = Math.sqrt(m.force / (Math.PI * TENDON_STRESS_AT_F0_PA));
-  return { fibreLength, tendonLength, volume, tendonRadius };
+  return { fibreLength, tendonLength, freeTendonLength, volume: V, tendonRadius };
 }
 
 export class MuscleSetError extends Error {
@@ -126,13 +152,37 @@ function linkFans(muscles: MuscleInfo[], fanIndex: number[], params: Float64Arra
   }
 }
 
+/**
+ * Measured volumes (muscle-volumes.ts) per model muscle, NaN where none: a measured muscle's volume
+ * shared among its parts (one side's) in proportion to their peak forces, i.e. their PCSAs.
+ */
+function measuredShares(muscles: ReadonlyArray<Pick<ModelMuscle, 'name' | 'force'>>): Float64Array {
+  const out = new Float64Array(muscles.length).fill(Number.NaN);
+  const total = new Map<string, number>();
+  const key = (name: string): [string, MeasuredVolume | null] => {
+    const [base, side] = splitSide(name);
+    const v = measuredVolume(base);
+    return [v ? `${v.muscle}_${side}` : '', v];
+  };
+  for (const m of muscles) {
+    const [k, v] = key(m.name);
+    if (v) total.set(k, (total.get(k) ?? 0) + m.force);
+  }
+  muscles.forEach((m, i) => {
+    const [k, v] = key(m.name);
+    if (v) out[i] = (v.volume * m.force) / total.get(k)!;
+  });
+  return out;
+}
+
 /** The muscle set of a body model: every muscle, in the model's actuator order. */
 export function createMuscleSet(model: Pick<BodyModel, 'muscles'>): MuscleSet {
   const muscles = model.muscles.map(infoOf);
   const params = new Float64Array(muscles.length * PARAM_STRIDE);
   const fanIndex: number[] = [];
+  const measured = measuredShares(model.muscles);
   model.muscles.forEach((m, i) => {
-    const c = muscleConstants(m);
+    const c = muscleConstants(m, measured[i]);
     if (!(c.fibreLength > 0 && c.volume > 0 && Number.isFinite(c.volume))) {
       throw new MuscleSetError(
         `body model muscle '${m.name}': lengthrange ${m.lengthrange.join(' ')} / range ${m.range.join(' ')} / force ${m.force} give L0 ${c.fibreLength}, LT ${c.tendonLength}`,
@@ -144,6 +194,7 @@ export function createMuscleSet(model: Pick<BodyModel, 'muscles'>): MuscleSet {
     params[o + PARAM.volume] = c.volume;
     params[o + PARAM.tendonRadius] = c.tendonRadius;
     params[o + PARAM.restLength] = c.fibreLength + c.tendonLength;
+    params[o + PARAM.freeTendonLength] = c.freeTendonLength;
     params[o + PARAM.model] = SHAPE_MODEL[muscles[i].model];
     params[o + PARAM.prev] = -1;
     params[o + PARAM.next] = -1;

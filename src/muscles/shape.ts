@@ -5,10 +5,11 @@
 // in Node, so all give identical floats.
 //
 // Along the path (arc length s, path length L, world units):
-// - Tendons: the rigid tendon LT (muscle-set.ts) is split between the ends, half at each for the
-//   fusiform and multi-belly models; the multi-attachment model (the paper's cone, broad at its
-//   origin) carries all of it at the insertion. The belly is the rest, fibre length l = L - LT. If a
-//   pose would make l shorter than BELLY_MIN_SHARE of L0 the tendons give way instead (never seen in a
+// - Tendons: the free tendon TF (muscle-set.ts; the rest of the rigid tendon LT is aponeurosis, inside
+//   the belly) is split between the ends, half at each for the fusiform and multi-belly models; the
+//   multi-attachment model (the paper's cone, broad at its origin) carries all of it at the insertion.
+//   The belly is the rest of the path, L - TF (the fibre length reported is L - LT). If a pose would
+//   make the belly shorter than BELLY_MIN_SHARE of L0 the tendons give way instead (never seen in a
 //   valid pose; it keeps radii finite).
 // - Belly: BELLY_RINGS cross-sections evenly spaced in s between the tendons, at u = 0 .. 1. The
 //   cross-section radius is rho(u) = rT + x * g(u) over the tendon cord's radius rT, with the paper's
@@ -74,6 +75,7 @@ const M_RADIUS = METRIC.radius;
 const M_STRAIN = METRIC.strain;
 const M_VOLUME = METRIC.volume;
 const P_FIBRELENGTH = PARAM.fibreLength;
+const P_FREETENDONLENGTH = PARAM.freeTendonLength;
 const P_MODEL = PARAM.model;
 const P_NEXT = PARAM.next;
 const P_PREV = PARAM.prev;
@@ -127,6 +129,7 @@ function profileTable(): Float64Array {
 interface Scaled {
   fibre: Float64Array;
   tendon: Float64Array;
+  freeTendon: Float64Array;
   volume: Float64Array;
   tendonRadius: Float64Array;
   rest: Float64Array;
@@ -137,6 +140,7 @@ function scaleConstants(set: MuscleSet, scale: ArrayLike<number> | undefined): S
   const out: Scaled = {
     fibre: new Float64Array(n),
     tendon: new Float64Array(n),
+    freeTendon: new Float64Array(n),
     volume: new Float64Array(n),
     tendonRadius: new Float64Array(n),
     rest: new Float64Array(n),
@@ -146,6 +150,7 @@ function scaleConstants(set: MuscleSet, scale: ArrayLike<number> | undefined): S
     const p = m * PARAM_STRIDE_;
     out.fibre[m] = set.params[p + P_FIBRELENGTH] * k;
     out.tendon[m] = set.params[p + P_TENDONLENGTH] * k;
+    out.freeTendon[m] = set.params[p + P_FREETENDONLENGTH] * k;
     out.volume[m] = set.params[p + P_VOLUME] * k * k * k;
     out.tendonRadius[m] = set.params[p + P_TENDONRADIUS] * k;
     out.rest[m] = set.params[p + P_RESTLENGTH] * k;
@@ -184,7 +189,7 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
   /** Arc positions of the rings on a polyline of length Lp; returns 1 when the belly was clamped. */
   function ringArcs(m: number, L: number, Lp: number): number {
     const ratio = L > 0 ? Lp / L : 1;
-    let tendon = c.tendon[m];
+    let tendon = c.freeTendon[m];
     const minBelly = BELLY_MIN_SHARE * c.fibre[m];
     let clamped = 0;
     if (L - tendon < minBelly) {

@@ -8,7 +8,7 @@ import type { Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 
 import type { PickDetail } from '../../src/embed/sinew-player.ts';
-import { BELLY_FIRST, BELLY_LAST, MUSCLE_STRIDE, RING_STRIDE } from '../../src/muscles/shape-layout.ts';
+import { BELLY_FIRST, BELLY_LAST, MUSCLE_STRIDE, RING, RING_STRIDE } from '../../src/muscles/shape-layout.ts';
 import { type OpenOptions, type PageSession, pauseAt, useBrowserApp, waitForPlayer } from './harness.ts';
 
 const app = useBrowserApp();
@@ -78,9 +78,10 @@ async function countPixels(page: Page): Promise<PixelCounts> {
 }
 
 /**
- * A viewport point (CSS px) where the player picks muscle `name`: the centres of its belly rings (the
- * ring buffer on screen, src/muscles/shape-layout.ts) projected with the player's own camera, from the
- * middle outwards, until one is not hidden behind another muscle.
+ * A viewport point (CSS px) where the player picks muscle `name`: points of its belly rings (the ring
+ * buffer on screen, src/muscles/shape-layout.ts: each ring's centre, then its rim along +-u and +-w at
+ * 0.8 of the semi-axes) projected with the player's own camera, from the middle ring outwards, until
+ * one is not hidden behind another muscle.
  */
 async function musclePoint(page: Page, name: string): Promise<{ x: number; y: number }> {
   const mid = (BELLY_FIRST + BELLY_LAST) >> 1;
@@ -88,8 +89,8 @@ async function musclePoint(page: Page, name: string): Promise<{ x: number; y: nu
     { length: BELLY_LAST - BELLY_FIRST + 1 },
     (_, i) => mid + (i % 2 ? (i + 1) / 2 : -i / 2),
   ).filter((k) => k >= BELLY_FIRST && k <= BELLY_LAST);
-  const layout = { name, order, stride: MUSCLE_STRIDE, ring: RING_STRIDE };
-  const at = await page.evaluate(({ name, order, stride, ring }) => {
+  const layout = { name, order, stride: MUSCLE_STRIDE, ring: RING_STRIDE, R: RING };
+  const at = await page.evaluate(({ name, order, stride, ring, R }) => {
     const p = sinewPlayer();
     const layer = p.muscleLayer(0)!;
     const e = layer.elementIndex(name);
@@ -101,12 +102,24 @@ async function musclePoint(page: Page, name: string): Promise<{ x: number; y: nu
     ).stage;
     const rect = p.getBoundingClientRect();
     const out = { x: 0, y: 0 };
+    const c = (k: number, d: number) => rings[e * stride + k * ring + d];
     for (const k of order) {
       const o = e * stride + k * ring;
-      if (!stage.project({ x: rings[o], y: rings[o + 1], z: rings[o + 2] }, out)) continue;
-      const x = rect.left + out.x;
-      const y = rect.top + out.y;
-      if (p.pickAt(x, y)?.name === name) return { x, y };
+      // the ring's axes: u stored, w = t x u with t from the neighbouring rings' centres
+      const t = [0, 1, 2].map((d) => c(k + 1, d) - c(k - 1, d));
+      const u = [rings[o + R.ux], rings[o + R.uy], rings[o + R.uz]];
+      const w = [t[1] * u[2] - t[2] * u[1], t[2] * u[0] - t[0] * u[2], t[0] * u[1] - t[1] * u[0]];
+      const wl = Math.hypot(w[0], w[1], w[2]) || 1;
+      const a = 0.8 * rings[o + R.a];
+      const b = (0.8 * rings[o + R.b]) / wl;
+      const offsets = [[0, 0, 0], u.map((x) => a * x), u.map((x) => -a * x), w.map((x) => b * x), w.map((x) => -b * x)];
+      for (const d of offsets) {
+        const v = { x: rings[o + R.cx] + d[0], y: rings[o + R.cy] + d[1], z: rings[o + R.cz] + d[2] };
+        if (!stage.project(v, out)) continue;
+        const x = rect.left + out.x;
+        const y = rect.top + out.y;
+        if (p.pickAt(x, y)?.name === name) return { x, y };
+      }
     }
     return null;
   }, layout);

@@ -18,6 +18,7 @@ import {
   PARAM_STRIDE,
   SPECIFIC_TENSION_PA,
 } from '../../src/muscles/muscle-set.ts';
+import { REFERENCE_TOTAL_VOLUME } from '../../src/muscles/muscle-volumes.ts';
 import { describeMuscle } from '../../src/muscles/myo-names.ts';
 import { createShapeEvaluator, type MusclePaths } from '../../src/muscles/shape.ts';
 import {
@@ -173,16 +174,41 @@ describe('muscle set', () => {
     const bic = model.muscles.find((m) => m.name === 'BIClong_r')!;
     const c = muscleConstants(bic);
     const L0 = (bic.lengthrange[1] - bic.lengthrange[0]) / (bic.range[1] - bic.range[0]);
+    const LT = bic.lengthrange[0] - bic.range[0] * L0;
     expect(c.fibreLength).toBeCloseTo(L0, 12);
-    expect(c.tendonLength).toBeCloseTo(bic.lengthrange[0] - bic.range[0] * L0, 12);
+    expect(c.tendonLength).toBeCloseTo(LT, 12);
     expect(c.volume).toBeCloseTo((bic.force * L0) / SPECIFIC_TENSION_PA, 12);
     // BIClong: 421.7 N, L0 12.7 cm -> 89 cm3 (Holzbaur 2007 measured 60-150 cm3 for the whole biceps).
     expect(c.volume * 1e6).toBeGreaterThan(80);
     expect(c.volume * 1e6).toBeLessThan(100);
+    // Free tendon : aponeurosis = L0 : LT (BIClong: 27.7 cm of LT, 8.7 cm of it free tendon).
+    expect(c.freeTendonLength).toBeCloseTo((LT * L0) / (LT + L0), 12);
+    expect(c.freeTendonLength * 100).toBeCloseTo(8.7, 1);
     // A muscle whose MuJoCo LT would be negative gets no tendon and L0 = lengthrange1 / range1.
     const ps = muscleConstants(model.muscles.find((m) => m.name === 'Ps_L1_VB_r')!);
     expect(ps.tendonLength).toBe(0);
+    expect(ps.freeTendonLength).toBe(0);
     expect(ps.fibreLength).toBeCloseTo(0.282334 / 1.07277, 6);
+  });
+
+  it('gives the legs their measured volumes (Handsfield 2014 at 1.70 m, 75.337 kg), parts sharing by F0', () => {
+    expect(REFERENCE_TOTAL_VOLUME * 1e6).toBeCloseTo(7304, 0);
+    const volume = (name: string): number =>
+      set.params[set.muscles.findIndex((m) => m.name === name) * PARAM_STRIDE + PARAM.volume] * 1e6;
+    const force = (name: string): number => model.muscles.find((m) => m.name === name)!.force;
+    // vastus lateralis: 0.125 * 7304 - 55.7 = 857 cm3 (MuJoCo's F0 L0 / SIGMA would give 1530).
+    expect(volume('vaslat_r')).toBeCloseTo(0.125 * 7304.3 - 55.7, 0);
+    expect(volume('vaslat_l')).toBeCloseTo(volume('vaslat_r'), 9);
+    expect(volume('soleus_l')).toBeCloseTo(0.0507 * 7304.3 + 78.2, 0);
+    // gluteus maximus, 873 cm3, over its three parts by peak force
+    const glmax = ['glmax1_r', 'glmax2_r', 'glmax3_r'];
+    const total = glmax.reduce((s, n) => s + volume(n), 0);
+    expect(total).toBeCloseTo(0.123 * 7304.3 - 25.4, 0);
+    const forces = glmax.reduce((s, n) => s + force(n), 0);
+    for (const n of glmax) expect(volume(n) / total).toBeCloseTo(force(n) / forces, 9);
+    // No measurement for the arm: F0 L0 / SIGMA.
+    const bic = model.muscles.find((m) => m.name === 'BIClong_r')!;
+    expect(volume('BIClong_r')).toBeCloseTo(muscleConstants(bic).volume * 1e6, 9);
   });
 });
 
