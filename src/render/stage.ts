@@ -177,9 +177,12 @@ export class Stage {
     this.renderer.render(this.scene, this.camera);
   }
 
-  /** True between a lost context and its restoration (rendering draws nothing then). */
+  /**
+   * True between a lost context and its restoration (rendering draws nothing then). Asks the context
+   * too: a context lost in this task reports it at once, its event comes in a later task.
+   */
   get contextLost(): boolean {
-    return this.lost;
+    return this.lost || this.renderer.getContext().isContextLost();
   }
 
   private readonly handleContextLost = (): void => {
@@ -191,6 +194,24 @@ export class Stage {
     this.lost = false;
     this.onContextRestored?.();
   };
+
+  /**
+   * Resolves true once a lost context is back and three.js has rebuilt its state (at once when it is
+   * not lost), false when it is still lost after `timeoutMs`.
+   */
+  whenContextRestored(timeoutMs: number): Promise<boolean> {
+    if (!this.contextLost) return Promise.resolve(true);
+    return new Promise((resolve) => {
+      const done = (restored: boolean) => {
+        clearTimeout(timer);
+        this.canvas.removeEventListener('webglcontextrestored', onRestored);
+        resolve(restored);
+      };
+      const onRestored = () => done(true);
+      const timer = setTimeout(() => done(false), timeoutMs);
+      this.canvas.addEventListener('webglcontextrestored', onRestored);
+    });
+  }
 
   /**
    * Project a world point (metres) to CSS pixels from the canvas' top-left corner, into `out`.

@@ -34,36 +34,53 @@ interface AppRecording {
   events: number;
   last: { phase: string; done: number; total: number } | null;
   attributeDuring: boolean;
+  /** Frames rendered when the context was lost (see recordInApp's `loseContextAt`), else 0. */
+  lostAt: number;
 }
 
-/** Pauses at 0 with a fixed camera and view, then records through the element's own API. */
-function recordInApp(page: Page, options: PlayerRecordOptions): Promise<AppRecording> {
-  return page.evaluate(async (o) => {
-    const p = sinewPlayer();
-    p.pause();
-    p.seek(0);
-    p.viewMode = 'skeleton';
-    p.setCameraPreset('front', { instant: true });
-    let events = 0;
-    let last: AppRecording['last'] = null;
-    let attributeDuring = false;
-    const onProgress = (e: SinewPlayerEventMap['progress']) => {
-      const d = e.detail;
-      events++;
-      last = { phase: d.phase, done: d.done, total: d.total };
-      attributeDuring ||= p.hasAttribute('recording');
-    };
-    p.addEventListener('progress', onProgress);
-    try {
-      const blob = await p.record(o);
-      const bytes = new Uint8Array(await blob.arrayBuffer());
-      let bin = '';
-      for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-      return { base64: btoa(bin), type: blob.type, events, last, attributeDuring };
-    } finally {
-      p.removeEventListener('progress', onProgress);
-    }
-  }, options);
+/**
+ * Pauses at 0 with a fixed camera and view, then records through the element's own API. With
+ * `loseContextAt`, the canvas' WebGL context is lost (WEBGL_lose_context) from the first progress
+ * event with that many frames rendered, and given back in the task after its loss event (a GPU reset).
+ */
+function recordInApp(page: Page, options: PlayerRecordOptions, loseContextAt = 0): Promise<AppRecording> {
+  return page.evaluate(
+    async ([o, loseAt]) => {
+      const p = sinewPlayer();
+      p.pause();
+      p.seek(0);
+      p.viewMode = 'skeleton';
+      p.setCameraPreset('front', { instant: true });
+      let events = 0;
+      let last: AppRecording['last'] = null;
+      let attributeDuring = false;
+      let lostAt = 0;
+      const onProgress = (e: SinewPlayerEventMap['progress']) => {
+        const d = e.detail;
+        if (loseAt > 0 && lostAt === 0 && d.phase === 'record' && d.rendered >= loseAt) {
+          lostAt = d.rendered;
+          const canvas = p.shadowRoot!.querySelector('canvas')!;
+          const ext = canvas.getContext('webgl2')!.getExtension('WEBGL_lose_context')!;
+          canvas.addEventListener('webglcontextlost', () => setTimeout(() => ext.restoreContext(), 0), { once: true });
+          ext.loseContext();
+        }
+        events++;
+        last = { phase: d.phase, done: d.done, total: d.total };
+        attributeDuring ||= p.hasAttribute('recording');
+      };
+      p.addEventListener('progress', onProgress);
+      try {
+        const blob = await p.record(o);
+        const bytes = new Uint8Array(await blob.arrayBuffer());
+        let bin = '';
+        for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+        return { base64: btoa(bin), type: blob.type, events, last, attributeDuring, lostAt };
+      } finally {
+        p.removeEventListener('progress', onProgress);
+      }
+    },
+    [options, loseContextAt] as const,
+  );
 }
 
 /** The player's own renders of clip times `times` at 640x360, box-filtered to 160x90 (as the lab decodes). */
@@ -104,7 +121,8 @@ function changedPixels(a: Uint8Array, b: Uint8Array): number {
   return n;
 }
 
-async function checkRecording(page: Page, format: RecordFormat, rec: AppRecording) {
+/** Decoded frames `picks` (first and last far apart) each show their own clip time. */
+async function checkRecording(page: Page, format: RecordFormat, rec: AppRecording, picks = [4, 56]) {
   const bytes = decodeB64(rec.base64);
   const info = probeRecording(format, bytes);
   expect(info).toMatchObject({ width: 640, height: 360, frameCount: 60, fps: 30 });
@@ -118,7 +136,6 @@ async function checkRecording(page: Page, format: RecordFormat, rec: AppRecordin
     rec.base64,
     rec.type,
   ] as const);
-  const picks = [4, 56];
   const decoded = await lab.page.evaluate(([i, f, k]) => window.recordLab.decodeFrames(i, f, k), [
     id,
     format,
@@ -127,7 +144,7 @@ async function checkRecording(page: Page, format: RecordFormat, rec: AppRecordin
   expect(decoded.frames).toBe(60);
   const frames = decoded.picked.map(decodeB64);
   // Far apart: the dancer moved.
-  expect(changedPixels(frames[0], frames[1])).toBeGreaterThan(60);
+  expect(changedPixels(frames[0], frames[frames.length - 1])).toBeGreaterThan(60);
   // Each decoded frame k matches the player's render of k/30 better than its renders 2 frames earlier
   // or later (a frame off by one would be halfway to those), and far better than 4 frames away.
   // Not zero: lossy coding blurs the thin bones' edges.
@@ -195,6 +212,51 @@ describe('recording the real player', { timeout: 240_000 }, () => {
     const s = await appPage();
     const rec = await recordInApp(s.page, { from: 0, to: 2, fps: 30, width: 640, height: 360, format: 'mp4' });
     await checkRecording(s.page, 'mp4', rec);
+    s.expectClean();
+  });
+
+  it('a context lost mid-recording and given back: the frame is drawn again, every frame still exact', async () => {
+    const s = await appPage();
+    const rec = await recordInApp(s.page, { from: 0, to: 2, fps: 30, width: 640, height: 360, format: 'mp4' }, 20);
+    // The frames drawn while the context was gone would repeat the last one read (or be black).
+    expect(rec.lostAt).toBeGreaterThanOrEqual(20);
+    expect(rec.lostAt).toBeLessThan(50);
+    await checkRecording(s.page, 'mp4', rec, [4, rec.lostAt, rec.lostAt + 1, 56]);
+    s.expectClean();
+  });
+
+  it('a context lost for good mid-recording: the recording fails saying so, then the player draws again', async () => {
+    const s = await appPage();
+    const result = await s.page.evaluate(async () => {
+      const p = sinewPlayer();
+      p.pause();
+      p.seek(0);
+      const canvas = p.shadowRoot!.querySelector('canvas')!;
+      const onProgress = (e: SinewPlayerEventMap['progress']) => {
+        if (e.detail.phase !== 'record' || e.detail.rendered < 5) return;
+        p.removeEventListener('progress', onProgress);
+        canvas.getContext('webgl2')!.getExtension('WEBGL_lose_context')!.loseContext();
+      };
+      p.addEventListener('progress', onProgress);
+      const frames = p.framesRendered;
+      try {
+        await p.record({ from: 0, to: 2, fps: 30, width: 320, height: 180, format: 'mp4' });
+        return { message: 'recorded', frames };
+      } catch (e) {
+        return { message: `${(e as Error).name}: ${(e as Error).message}`, frames };
+      }
+    });
+    expect(result.message).toMatch(/^RecordError: .*WebGL context.*record again/);
+    // A fresh canvas and stage, drawing.
+    await s.page.waitForFunction(
+      (frames) => {
+        const p = sinewPlayer();
+        const canvas = p.shadowRoot!.querySelector('canvas')!;
+        return p.framesRendered > frames && !canvas.getContext('webgl2')!.isContextLost();
+      },
+      result.frames,
+      { timeout: 30_000 },
+    );
     s.expectClean();
   });
 });

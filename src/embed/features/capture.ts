@@ -7,11 +7,17 @@
 
 import { Color, Fog, Vector3 } from 'three';
 
-import { FOLLOW_TAU } from '../../render/index.ts';
+import { FOLLOW_TAU, type Stage } from '../../render/index.ts';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base.ts';
 import type { PlaybackApi } from './playback.ts';
 
 type Needs = SinewPlayerBase & PlaybackApi;
+
+/**
+ * How long a recording waits for a WebGL context the browser took mid-frame (a GPU reset gives it
+ * back within about a second; one reclaimed for another page's context never comes back).
+ */
+const LOST_CONTEXT_WAIT_MS = 5000;
 
 export interface CapturedPixels {
   width: number;
@@ -25,7 +31,7 @@ export interface RecordingSource {
   readonly width: number;
   readonly height: number;
   readonly frameCount: number;
-  renderFrame(k: number, target: Uint8Array): void;
+  renderFrame(k: number, target: Uint8Array): Promise<void>;
   /** Puts the live view back (camera, pose, size). */
   dispose(): void;
 }
@@ -100,7 +106,7 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
         width: init.width,
         height: init.height,
         frameCount: init.frameCount,
-        renderFrame: (k, target) => {
+        renderFrame: async (k, target) => {
           const t = init.start + k / init.fps;
           if (follow) {
             this.poseAt(t);
@@ -121,8 +127,11 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
               savedPosition.z + followZ - savedTarget.z,
             );
           }
-          this.renderOffscreen(t, init.width, init.height, target);
-          if (follow) restore();
+          try {
+            await this.renderRecordedFrame(stage, t, init.width, init.height, target);
+          } finally {
+            if (follow) restore();
+          }
         },
         dispose: () => {
           restore();
@@ -132,6 +141,29 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
           this.requestRender();
         },
       };
+    }
+
+    /**
+     * One recorded frame. A context lost while drawing it leaves pixels that are not the frame
+     * (zeros, or the last frame read): wait for the context to come back and draw it again, or
+     * fail the recording, rather than put a wrong frame in the user's video.
+     */
+    private async renderRecordedFrame(
+      stage: Stage,
+      seconds: number,
+      width: number,
+      height: number,
+      target: Uint8Array,
+    ): Promise<void> {
+      this.renderOffscreen(seconds, width, height, target);
+      if (!stage.contextLost) return;
+      if (await stage.whenContextRestored(LOST_CONTEXT_WAIT_MS)) {
+        this.renderOffscreen(seconds, width, height, target);
+        if (!stage.contextLost) return;
+      }
+      throw new Error(
+        `The browser took this player's WebGL context during the recording and did not give it back within ${LOST_CONTEXT_WAIT_MS / 1000} s: record again`,
+      );
     }
 
     private renderOffscreen(seconds: number, width: number, height: number, target: Uint8Array): void {
@@ -170,7 +202,7 @@ export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
     private liveSize: { width: number; height: number; ratio: number } | null = null;
 
     capturePixels(): CapturedPixels | null {
-      if (!this.ensureStage()) return null;
+      if (!this.ensureStage() || this.stage!.contextLost) return null;
       this.renderNow();
       const gl = this.stage!.renderer.getContext();
       const width = gl.drawingBufferWidth;

@@ -68,7 +68,7 @@ const viewport = new SharedObserver('0px');
 export function LazyFeature<T extends PlayerConstructor<Needs>>(Base: T) {
   abstract class Lazy extends Base implements LazyApi {
     static override get observedAttributes(): string[] {
-      return [...super.observedAttributes, 'loading'];
+      return [...super.observedAttributes, 'loading', 'recording'];
     }
 
     /** Within NEAR_MARGIN_PX of the viewport; null until the observer has said. */
@@ -130,6 +130,8 @@ export function LazyFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       else super.attributeChangedCallback(name, old, value);
       if ((name === 'asf' || name === 'amc') && old !== value && this.deferHeavyWork) this.heldAttributeLoad = true;
       if (name === 'loading' && old !== value && !this.deferHeavyWork) this.startHeldWork();
+      // A context lost for good during a recording is replaced once the recording has ended.
+      if (name === 'recording' && value === null && this.onScreen === true) this.rebuildLostStage();
     }
 
     protected override stageCreated(stage: Stage): void {
