@@ -11,6 +11,10 @@
 // SINEW_SOAK_MS sets how long the simulated use runs after a warm-up of three rounds: 20 s in
 // `npm test` (about a minute in all on an idle machine), 30 minutes with
 // `npm run soak`.
+import { writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+
 import type { Frame, Page } from 'playwright-core';
 import { describe, expect, it } from 'vitest';
 
@@ -105,6 +109,33 @@ const INSTRUMENT = `
       };
     }
   }
+  // Contexts the browser took (not those a player gave back through WEBGL_lose_context).
+  let lostEvents = 0;
+  const given = new WeakSet();
+  const watched = new WeakSet();
+  const getContext = HTMLCanvasElement.prototype.getContext;
+  HTMLCanvasElement.prototype.getContext = function (...a) {
+    if (!watched.has(this)) {
+      watched.add(this);
+      this.addEventListener('webglcontextlost', () => given.has(this) || lostEvents++);
+    }
+    return getContext.apply(this, a);
+  };
+  for (const Ctx of [window.WebGLRenderingContext, window.WebGL2RenderingContext]) {
+    if (!Ctx) continue;
+    const getExtension = Ctx.prototype.getExtension;
+    Ctx.prototype.getExtension = function (name) {
+      const ext = getExtension.call(this, name);
+      if (ext && name === 'WEBGL_lose_context' && !ext.__given) {
+        const lose = ext.loseContext;
+        const canvas = this.canvas;
+        ext.__given = true;
+        ext.loseContext = () => (given.add(canvas), lose.call(ext));
+      }
+      return ext;
+    };
+  }
+  window.__glLost = () => lostEvents;
   window.__glCounts = () => {
     const sum = Object.fromEntries([['contexts', 0], ...KINDS.map((k) => [k, 0])]);
     for (const [gl, c] of live) {
@@ -168,6 +199,8 @@ interface Recording {
   height: number;
   duration: number;
   colours: number;
+  /** WebGL contexts the browser took in the recording's frame so far (not given back by a player). */
+  lostContexts: number;
 }
 
 interface RoundResult {
@@ -250,9 +283,11 @@ async function usePlayer(frame: Frame, selector: string, round: number): Promise
         from,
         to: from + rec.seconds,
       });
-      const check = (window as unknown as { __checkRecording: (b: Blob, f: string) => Promise<object> })
-        .__checkRecording;
-      return check(blob, format);
+      const w = window as unknown as {
+        __checkRecording: (b: Blob, f: string) => Promise<object>;
+        __glLost: () => number;
+      };
+      return { ...(await w.__checkRecording(blob, format)), lostContexts: w.__glLost() };
     },
     {
       selector,
@@ -358,9 +393,18 @@ async function glCounts(page: Page): Promise<GlCounts> {
   return total;
 }
 
+/** Writes a recording's bytes to the temp folder (for a failure message: look at what was recorded). */
+function keepRecording(rec: Recording): string {
+  const path = join(tmpdir(), `sinew-soak-round-${rec.round}.${rec.format}`);
+  writeFileSync(path, Buffer.from(rec.base64, 'base64'));
+  return path;
+}
+
 function expectValid(r: RoundResult): void {
   const rec = r.recording;
-  const what = `round ${rec.round}: ${r.where} ${rec.format} of the ${rec.view} view`;
+  const what =
+    `round ${rec.round}: ${r.where} ${rec.format} of the ${rec.view} view, ${rec.lostContexts} contexts lost so far` +
+    (rec.colours > 2 ? '' : `; bytes in ${keepRecording(rec)}`);
   expect([rec.width, rec.height], what).toEqual([REC.width, REC.height]);
   // A real picture: the figure on its background, not one flat colour.
   expect(rec.colours, what).toBeGreaterThan(2);
@@ -419,10 +463,13 @@ describe(`soak: the app and ${WIDGETS} lazy widgets, ${Math.round(SOAK_MS / 1000
       const glEnd = await glCounts(s.page);
 
       for (const r of results) expectValid(r);
+      let lost = 0;
+      for (const f of s.page.frames())
+        lost += await f.evaluate(() => (window as unknown as { __glLost: () => number }).__glLost());
       const formats = new Set(results.map((r) => `${r.where === 'app' ? 'app' : 'widget'} ${r.recording.format}`));
       console.log(
         `soak: ${results.length} rounds (${[...formats].join(', ')}), heap ${heapStart.toFixed(1)} -> ${heapEnd.toFixed(1)} MB, ` +
-          `WebGL ${JSON.stringify(glStart)} -> ${JSON.stringify(glEnd)}`,
+          `WebGL ${JSON.stringify(glStart)} -> ${JSON.stringify(glEnd)}, ${lost} contexts taken by the browser`,
       );
       expect(heapEnd - heapStart).toBeLessThan(MAX_HEAP_GROWTH_MB);
       expect(glEnd.contexts).toBe(glStart.contexts);
