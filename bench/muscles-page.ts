@@ -2,6 +2,7 @@
 // the app's own modules, and measures on 60_01 (salsa) fitted to subject 60:
 //   evaluate      all 416 muscles (paths + shapes) on the page's main thread, ms/frame
 //   worker        one frame through the real module Worker: post, evaluate, transfer back, ms
+//   workerEvaluate  the evaluation alone inside the Worker (its own performance.now()), ms
 //   worker rate   frames in flight back to back (the newest-frame queue), ms/frame
 //   upload        main-thread cost of showing a finished frame: attach (no copy) + state colours +
 //                 the ring texture's upload (one texSubImage2D), measured as the time of renderer.render() with new buffers
@@ -21,6 +22,11 @@ import { computeMuscleTrack } from '../src/render/muscle-series.ts';
 import { MuscleClient } from '../src/workers/muscle-client.ts';
 
 const median = (xs: number[]): number => [...xs].sort((a, b) => a - b)[xs.length >> 1];
+/** Mean of the middle 80 % of the values. */
+const trimmedMean = (xs: number[]): number => {
+  const s = [...xs].sort((a, b) => a - b).slice(Math.floor(xs.length / 10), Math.ceil((xs.length * 9) / 10));
+  return s.reduce((a, b) => a + b, 0) / s.length;
+};
 
 export async function benchMuscles(): Promise<Record<string, number>> {
   const text = async (url: string): Promise<string> => (await fetch(url)).text();
@@ -59,12 +65,17 @@ export async function benchMuscles(): Promise<Record<string, number>> {
   if (client.mode !== 'worker') throw new Error('no worker in this browser');
   for (let i = 0; i < 30; i++) await client.generateAsync(worlds[i]);
   const latency: number[] = [];
+  const inWorker: number[] = [];
   for (let i = 0; i < frames; i++) {
     const t0 = performance.now();
     await client.generateAsync(worlds[i]);
     latency.push(performance.now() - t0);
+    inWorker.push(client.workerEvaluateMs);
   }
   out.worker = median(latency);
+  // The worker's clock is coarse (Chromium: 0.1 ms without cross-origin isolation): the mean of the
+  // middle 80 % of frames, not the median, which would be one of its ticks.
+  out.workerEvaluate = trimmedMean(inWorker);
   const rate = await new Promise<number>((resolve) => {
     let done = 0;
     const t0 = performance.now();

@@ -7,6 +7,8 @@
 //   muscles fk+landmarks (node)      FK and the body pose per frame (what feeds the evaluator)
 //   muscles evaluate (Chromium)      the same evaluator on a page's main thread
 //   muscles worker frame (Chromium)  one frame through the module Worker and back (latency)
+//   muscles worker evaluate (Chromium) the evaluation alone inside the Worker (its own clock; the
+//                                    target's figure, without the messages' way there and back)
 //   muscles worker rate (Chromium)   frames back to back through the Worker (throughput)
 //   muscles upload (Chromium)        main-thread cost of showing a finished frame (attach + colours +
 //                                    the ring texture's upload; the surfaces are made on the GPU)
@@ -108,6 +110,7 @@ export async function muscleBrowserSuite(log: (line: string) => void = () => {})
     const records: BenchRecord[] = [
       { name: 'muscles evaluate (Chromium)', unit: 'ms/frame', value: round3(r.evaluate) },
       { name: 'muscles worker frame (Chromium)', unit: 'ms', value: round3(r.worker) },
+      { name: 'muscles worker evaluate (Chromium)', unit: 'ms/frame', value: round3(r.workerEvaluate) },
       { name: 'muscles worker rate (Chromium)', unit: 'ms/frame', value: round3(r.workerRate) },
       { name: 'muscles upload (Chromium)', unit: 'ms/frame', value: round3(r.upload) },
       { name: 'muscles upload+finish (Chromium)', unit: 'ms/frame', value: round3(r.uploadFinish) },

@@ -161,9 +161,13 @@ export function tubePositions(rings: ArrayLike<number>, m: number, mirrored: boo
  *   6 V = h . ( N sin D (alpha x beta + gamma x delta)
  *             + N/2 (cos D (gamma x alpha + delta x beta) + sin D (gamma x beta - delta x alpha) + alpha x gamma + beta x delta) )
  * (signed tetrahedra from c; N = TUBE_SIDES, D = 2 pi / N; the sums of the e_j products over a full
- * ring are N/2 cos D, N/2 sin D or 0, and the terms of third order vanish). A tube is the sum of its
- * closed bands (the inner caps cancel). The volume is quadratic in a common scale of a and b.
- * Mirrored tubes: beta, delta negated and the winding reversed.
+ * ring are N/2 cos D, N/2 sin D or 0, and the terms of third order vanish). With gamma x alpha =
+ * -(alpha x gamma) and delta x beta = -(beta x delta) that is
+ *   6 V = h . ( N sin D (alpha x beta + gamma x delta) + N/2 (1 - cos D) (alpha x gamma + beta x delta)
+ *             + N/2 sin D (gamma x beta + alpha x delta) ),
+ * one product with h of a sum of crosses, each ring's own alpha x beta computed once for both its bands.
+ * A tube is the sum of its closed bands (the inner caps cancel). The volume is quadratic in a common
+ * scale of a and b. Mirrored tubes: beta, delta negated and the winding reversed.
  */
 export function bellyVolume(rings: ArrayLike<number>, m: number, mirrored: boolean, tangents?: Float64Array): number {
   const sign = mirrored ? -1 : 1;
@@ -182,14 +186,14 @@ export function bellyVolume(rings: ArrayLike<number>, m: number, mirrored: boole
   return (sign * six) / 6;
 }
 
-const axesA = new Float64Array(6);
-const axesB = new Float64Array(6);
-const HALF_N_COS = (TUBE_SIDES_ / 2) * Math.cos((2 * Math.PI) / TUBE_SIDES_);
+const axesA = new Float64Array(9);
+const axesB = new Float64Array(9);
 const HALF_N_SIN = (TUBE_SIDES_ / 2) * Math.sin((2 * Math.PI) / TUBE_SIDES_);
+const HALF_N_ONE_MINUS_COS = (TUBE_SIDES_ / 2) * (1 - Math.cos((2 * Math.PI) / TUBE_SIDES_));
 
 /**
- * alpha = a u and beta = sign b w of ring k into out[0..5] (zero without a tangent). `tangents`: the
- * muscle's ring tangents (3 per ring, ringTangent's), when the caller has them already.
+ * alpha = a u, beta = sign b w and alpha x beta of ring k into out[0..8] (zero without a tangent).
+ * `tangents`: the muscle's ring tangents (3 per ring, ringTangent's), when the caller has them already.
  */
 function ringAxes6(
   rings: ArrayLike<number>,
@@ -206,38 +210,52 @@ function ringAxes6(
   }
   const a = rings[r + R_A];
   const b = sign * rings[r + R_B];
-  out[0] = a * rings[r + R_UX];
-  out[1] = a * rings[r + R_UY];
-  out[2] = a * rings[r + R_UZ];
-  out[3] = b * w[0];
-  out[4] = b * w[1];
-  out[5] = b * w[2];
+  const x0 = a * rings[r + R_UX],
+    x1 = a * rings[r + R_UY],
+    x2 = a * rings[r + R_UZ];
+  const y0 = b * w[0],
+    y1 = b * w[1],
+    y2 = b * w[2];
+  out[0] = x0;
+  out[1] = x1;
+  out[2] = x2;
+  out[3] = y0;
+  out[4] = y1;
+  out[5] = y2;
+  out[6] = x1 * y2 - x2 * y1;
+  out[7] = x2 * y0 - x0 * y2;
+  out[8] = x0 * y1 - x1 * y0;
 }
 
-/** h . (x cross y) for 3-vectors at p[i], q[j]. */
-function tripleH(hx: number, hy: number, hz: number, p: Float64Array, i: number, q: Float64Array, j: number): number {
+/** Adds f (p[i] x q[j]) into `sum` (3-vectors). */
+function addCross(sum: Float64Array, f: number, p: Float64Array, i: number, q: Float64Array, j: number): void {
   const x0 = p[i],
     x1 = p[i + 1],
     x2 = p[i + 2];
   const y0 = q[j],
     y1 = q[j + 1],
     y2 = q[j + 2];
-  return hx * (x1 * y2 - x2 * y1) + hy * (x2 * y0 - x0 * y2) + hz * (x0 * y1 - x1 * y0);
+  sum[0] += f * (x1 * y2 - x2 * y1);
+  sum[1] += f * (x2 * y0 - x0 * y2);
+  sum[2] += f * (x0 * y1 - x1 * y0);
 }
 
-/** 6 V of the band from ring r (axes A: alpha, beta) to the next ring (axes B: gamma, delta), both caps. */
+const bandSum = new Float64Array(3);
+
+/** 6 V of the band from ring r (axes A: alpha, beta, alpha x beta) to the next ring (B: gamma, delta, ...), both caps. */
 function closedBand(rings: ArrayLike<number>, r: number, A: Float64Array, B: Float64Array): number {
   const n = r + RING_STRIDE_;
   const hx = rings[n + R_CX] - rings[r + R_CX];
   const hy = rings[n + R_CY] - rings[r + R_CY];
   const hz = rings[n + R_CZ] - rings[r + R_CZ];
-  const ab = tripleH(hx, hy, hz, A, 0, A, 3);
-  const gd = tripleH(hx, hy, hz, B, 0, B, 3);
-  const ga = tripleH(hx, hy, hz, B, 0, A, 0);
-  const db = tripleH(hx, hy, hz, B, 3, A, 3);
-  const gb = tripleH(hx, hy, hz, B, 0, A, 3);
-  const da = tripleH(hx, hy, hz, B, 3, A, 0);
-  const ag = tripleH(hx, hy, hz, A, 0, B, 0);
-  const bd = tripleH(hx, hy, hz, A, 3, B, 3);
-  return 2 * HALF_N_SIN * (ab + gd) + HALF_N_COS * (ga + db) + HALF_N_SIN * (gb - da) + (TUBE_SIDES_ / 2) * (ag + bd);
+  const v = bandSum;
+  const own = 2 * HALF_N_SIN;
+  v[0] = own * (A[6] + B[6]);
+  v[1] = own * (A[7] + B[7]);
+  v[2] = own * (A[8] + B[8]);
+  addCross(v, HALF_N_ONE_MINUS_COS, A, 0, B, 0);
+  addCross(v, HALF_N_ONE_MINUS_COS, A, 3, B, 3);
+  addCross(v, HALF_N_SIN, B, 0, A, 3);
+  addCross(v, HALF_N_SIN, A, 0, B, 3);
+  return hx * v[0] + hy * v[1] + hz * v[2];
 }

@@ -83,6 +83,7 @@ export class MuscleClient {
   private readonly message: MuscleFrameMessage;
   private readonly evalOptions = { measureVolume: false };
   private disposed = false;
+  private lastEvaluateMs = Number.NaN;
   /** generate() calls so far; a frame answers every request up to the one its input came from. */
   private requests = 0;
   private pendingRequest = 0;
@@ -102,7 +103,14 @@ export class MuscleClient {
     }
     this.pending = new Float32Array(system.inputLength);
     this.lastSent = new Float32Array(system.inputLength);
-    this.message = { type: 'frame', id: 0, slot: 0, measureVolume: this.measureVolume, ...this.sets[0] };
+    this.message = {
+      type: 'frame',
+      id: 0,
+      slot: 0,
+      measureVolume: this.measureVolume,
+      evaluateMs: Number.NaN,
+      ...this.sets[0],
+    };
     this.channel = new WorkerClient<MuscleRequest, MuscleReply>({
       worker: options.worker,
       start: connectMuscleWorker,
@@ -118,6 +126,14 @@ export class MuscleClient {
   /** 'worker' while the worker path is in use, 'main' after a fallback or without Worker. */
   get mode(): 'worker' | 'main' {
     return this.channel.mode;
+  }
+
+  /**
+   * Milliseconds the worker spent evaluating the last frame it returned (NaN before the first, and on
+   * the main thread): the evaluation alone, without the messages' way there and back.
+   */
+  get workerEvaluateMs(): number {
+    return this.lastEvaluateMs;
   }
 
   /** True while a frame is being computed in the worker. */
@@ -221,6 +237,7 @@ export class MuscleClient {
     set.world = reply.world;
     set.rings = reply.rings;
     set.metrics = reply.metrics;
+    this.lastEvaluateMs = reply.evaluateMs;
     this.inFlight = -1;
     this.finish(slot, reply.id, this.inFlightRequest, this.inFlightTag);
     if (this.hasPending && !this.disposed) {

@@ -28,6 +28,8 @@ export interface MuscleFrameMessage extends MuscleFrameSet {
   /** Slot of the set in the client's pool; echoed back. */
   slot: number;
   measureVolume: boolean;
+  /** Set by the worker: milliseconds its evaluation of this frame took (performance.now()), for the bench. */
+  evaluateMs: number;
 }
 
 export type MuscleErrorMessage = WorkerErrorReply;
@@ -62,7 +64,9 @@ export function createMuscleWorkerHandler(
       try {
         if (!evaluator) throw new Error('muscle worker: frame before init');
         options.measureVolume = message.measureVolume;
+        const t0 = performance.now();
         evaluator.evaluate(message.world, message, options);
+        message.evaluateMs = performance.now() - t0;
         post(message, frameTransfer(message, transfer));
       } catch (e) {
         // The buffers stay here; the client treats an error reply like a dead worker.

@@ -87,6 +87,7 @@ describe('muscle client, main-thread path', () => {
       expectSame(frame, direct(world));
       expect(client.running).toBe(false);
     }
+    expect(client.workerEvaluateMs).toBeNaN();
     client.dispose();
   });
 
@@ -106,13 +107,19 @@ describe('muscle client, worker path (MessageChannel running the worker handler)
     const client = new MuscleClient(system, { worker: () => worker, measureVolume: true });
     expect(client.mode).toBe('worker');
     const buffers = new Set<ArrayBufferLike>();
+    expect(client.workerEvaluateMs).toBeNaN();
     for (const world of poses) {
+      const t0 = performance.now();
       const done = client.generateAsync(world);
       expect(client.running).toBe(true);
       const frame = await done;
+      const roundTrip = performance.now() - t0;
       expect(client.running).toBe(false);
       expectSame(frame, direct(world, true));
       buffers.add(frame.rings.buffer);
+      // The worker's own time for the evaluation: positive, and within the frame's way there and back.
+      expect(client.workerEvaluateMs).toBeGreaterThan(0);
+      expect(client.workerEvaluateMs).toBeLessThanOrEqual(roundTrip);
     }
     // every reply brings the buffers back (a transfer makes new ArrayBuffer objects), never more sets
     expect(buffers.size).toBe(poses.length);
