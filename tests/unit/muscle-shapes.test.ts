@@ -322,4 +322,40 @@ describe('muscle shapes on MuJoCo paths', () => {
     const V = set.params[m * PARAM_STRIDE + PARAM.volume];
     for (const v of [v0, v1, v2]) expect(Math.abs(v / V - 1)).toBeLessThan(0.01);
   });
+
+  it('spans each belly over its aponeurosis: long slender bellies, none clamped, no ball (rest pose)', () => {
+    const out = evaluator.evaluate(pathsOf(reference.poses[0]), createShapeFrame(n));
+    const at = (name: string) => set.muscles.findIndex((m) => m.name === name);
+    const belly = (m: number) => {
+      let arc = 0;
+      for (let k = BELLY_FIRST; k < BELLY_FIRST + BELLY_RINGS - 1; k++) {
+        const a = m * MUSCLE_STRIDE + k * RING_STRIDE;
+        const b = a + RING_STRIDE;
+        arc += Math.hypot(
+          out.rings[b + RING.cx] - out.rings[a + RING.cx],
+          out.rings[b + RING.cy] - out.rings[a + RING.cy],
+          out.rings[b + RING.cz] - out.rings[a + RING.cz],
+        );
+      }
+      return arc;
+    };
+    const radius = (m: number) => out.metrics[m * METRIC_STRIDE + METRIC.radius];
+    // Measured on MuJoCo's rest paths (belly / path, peak radius): vastus lateralis 21.7 / 30.2 cm,
+    // 4.3 cm (with the whole LT drawn as tendon: 13.7 cm, a ball); soleus 28.5 / 32.3 cm, 2.7 cm;
+    // biceps long head 33.3 / 42.9 cm, 1.1 cm; tibialis anterior 25.2 / 30.6 cm, 1.6 cm.
+    for (const [name, share] of [
+      ['vaslat_r', 0.7],
+      ['soleus_r', 0.8],
+      ['BIClong_r', 0.6],
+      ['tibant_r', 0.7],
+    ] as const) {
+      const m = at(name);
+      expect(belly(m) / out.metrics[m * METRIC_STRIDE + METRIC.length], name).toBeGreaterThan(share);
+    }
+    expect(radius(at('vaslat_r'))).toBeLessThan(0.05);
+    for (let m = 0; m < n; m++) {
+      expect(out.metrics[m * METRIC_STRIDE + METRIC.clamped], set.muscles[m].name).toBe(0);
+      expect(radius(m), set.muscles[m].name).toBeLessThan(0.05);
+    }
+  });
 });
