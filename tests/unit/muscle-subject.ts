@@ -1,5 +1,6 @@
 // Test helper: a CMU subject's muscles through the app's own chain (ASF/AMC parsers, FK, the MyoSuite
-// body fit and body pose, the muscle system), read from the shipped files.
+// body fit and body pose, the muscle system), read from the shipped files; and the statistics the
+// physiology tests take of it.
 import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 
@@ -68,4 +69,37 @@ export function allClips(): Array<[string, string, string]> {
     for (const amc of files.filter((f) => f.endsWith('.amc')).sort()) out.push([dir.name, asf, amc]);
   }
   return out;
+}
+
+/** Angle in degrees between bone a's direction (negated with flipA) and bone b's, from FK. */
+export function boneAngle(pose: Pose, a: number, b: number, flipA = false): number {
+  const s = pose.starts;
+  const e = pose.ends;
+  const k = flipA ? -1 : 1;
+  const u = [0, 1, 2].map((i) => k * (e[3 * a + i] - s[3 * a + i]));
+  const w = [0, 1, 2].map((i) => e[3 * b + i] - s[3 * b + i]);
+  const cos = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) / (Math.hypot(...u) * Math.hypot(...w));
+  return (Math.acos(Math.max(-1, Math.min(1, cos))) * 180) / Math.PI;
+}
+
+/** Pearson correlation. */
+export function correlation(x: readonly number[], y: readonly number[]): number {
+  const n = x.length;
+  const mx = x.reduce((a, b) => a + b, 0) / n;
+  const my = y.reduce((a, b) => a + b, 0) / n;
+  let sxy = 0;
+  let sx = 0;
+  let sy = 0;
+  for (let i = 0; i < n; i++) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sx += (x[i] - mx) ** 2;
+    sy += (y[i] - my) ** 2;
+  }
+  return sxy / Math.sqrt(sx * sy);
+}
+
+/** Median of the values. */
+export function median(xs: readonly number[]): number {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[s.length >> 1] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
 }

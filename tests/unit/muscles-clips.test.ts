@@ -11,39 +11,12 @@ import type { Pose, Skeleton } from '../../src/kinematics/types.ts';
 import { createMuscleEvaluator, createMuscleFrame } from '../../src/muscles/evaluate.ts';
 import { PARAM, PARAM_STRIDE } from '../../src/muscles/muscle-set.ts';
 import { METRIC, METRIC_STRIDE } from '../../src/muscles/shape-layout.ts';
-import { allClips, loadMotion, muscleSubject } from './muscle-subject.ts';
+import { allClips, boneAngle, correlation, loadMotion, median, muscleSubject } from './muscle-subject.ts';
 
 /** Every CHECK_EVERY-th frame of every clip is evaluated. */
 const CHECK_EVERY = 15;
 /** A clip counts for a joint when the joint's FK angle spans at least this, degrees. */
 const MIN_RANGE_DEG = 30;
-
-/** Angle in degrees between bone a's direction (negated with flipA) and bone b's, from FK. */
-function boneAngle(pose: Pose, a: number, b: number, flipA = false): number {
-  const s = pose.starts;
-  const e = pose.ends;
-  const k = flipA ? -1 : 1;
-  const u = [0, 1, 2].map((i) => k * (e[3 * a + i] - s[3 * a + i]));
-  const w = [0, 1, 2].map((i) => e[3 * b + i] - s[3 * b + i]);
-  const cos = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) / (Math.hypot(...u) * Math.hypot(...w));
-  return (Math.acos(Math.max(-1, Math.min(1, cos))) * 180) / Math.PI;
-}
-
-/** Pearson correlation. */
-function correlation(x: readonly number[], y: readonly number[]): number {
-  const n = x.length;
-  const mx = x.reduce((a, b) => a + b, 0) / n;
-  const my = y.reduce((a, b) => a + b, 0) / n;
-  let sxy = 0;
-  let sx = 0;
-  let sy = 0;
-  for (let i = 0; i < n; i++) {
-    sxy += (x[i] - mx) * (y[i] - my);
-    sx += (x[i] - mx) ** 2;
-    sy += (y[i] - my) ** 2;
-  }
-  return sxy / Math.sqrt(sx * sy);
-}
 
 /** The joint angles of one side: elbow and knee flexion, and the shank-foot angle (smaller = dorsiflexed). */
 function sideAngles(skeleton: Skeleton, pose: Pose, side: 'l' | 'r'): { elbow: number; knee: number; ankle: number } {
@@ -117,8 +90,7 @@ describe('physiology over the shared clips (strain against the FK joint angles, 
       rs.push(correlation(a, c.get(`${muscle}_${side}`)!));
     }
     expect(rs.length, `clips where ${angle}_${side} moves`).toBeGreaterThanOrEqual(5);
-    rs.sort((x, y) => x - y);
-    return rs.length % 2 ? rs[rs.length >> 1] : (rs[rs.length / 2 - 1] + rs[rs.length / 2]) / 2;
+    return median(rs);
   };
   for (const side of ['r', 'l']) {
     it(`elbow flexion shortens BIClong, BICshort, BRA and lengthens TRIlat, TRImed (${side})`, () => {

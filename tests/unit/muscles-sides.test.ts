@@ -16,11 +16,19 @@ import { createBodyPose, updateBodyPose } from '../../src/anatomy/body-pose.ts';
 import { parseAmc, parseAsf } from '../../src/formats/index.ts';
 import type { AmcData, AsfBone, AsfData, Dof } from '../../src/formats/types.ts';
 import { buildSkeleton, computePose, createPose, restPose } from '../../src/kinematics/index.ts';
-import type { Pose } from '../../src/kinematics/types.ts';
 import { createMuscleEvaluator, createMuscleFrame } from '../../src/muscles/evaluate.ts';
 import { createMuscleSystem } from '../../src/muscles/muscle-system.ts';
 import { METRIC, METRIC_STRIDE } from '../../src/muscles/shape-layout.ts';
-import { allClips, bodyModel, CMU, loadMotion, muscleSubject } from './muscle-subject.ts';
+import {
+  allClips,
+  bodyModel,
+  boneAngle,
+  CMU,
+  correlation,
+  loadMotion,
+  median,
+  muscleSubject,
+} from './muscle-subject.ts';
 
 const MIDLINE = new Set(['root', 'lowerback', 'upperback', 'thorax', 'lowerneck', 'upperneck', 'head']);
 /** The bone's mirror twin: lhumerus <-> rhumerus; a midline bone is its own. */
@@ -82,37 +90,7 @@ function holdBones(motion: AmcData, bones: readonly string[]): AmcData {
   return { ...motion, data };
 }
 
-/** Angle in degrees between two bones' directions, from FK. */
-function boneAngle(pose: Pose, a: number, b: number): number {
-  const s = pose.starts;
-  const e = pose.ends;
-  const u = [0, 1, 2].map((i) => e[3 * a + i] - s[3 * a + i]);
-  const w = [0, 1, 2].map((i) => e[3 * b + i] - s[3 * b + i]);
-  const cos = (u[0] * w[0] + u[1] * w[1] + u[2] * w[2]) / (Math.hypot(...u) * Math.hypot(...w));
-  return (Math.acos(Math.max(-1, Math.min(1, cos))) * 180) / Math.PI;
-}
-
-function correlation(x: readonly number[], y: readonly number[]): number {
-  const n = x.length;
-  const mx = x.reduce((a, b) => a + b, 0) / n;
-  const my = y.reduce((a, b) => a + b, 0) / n;
-  let sxy = 0;
-  let sx = 0;
-  let sy = 0;
-  for (let i = 0; i < n; i++) {
-    sxy += (x[i] - mx) * (y[i] - my);
-    sx += (x[i] - mx) ** 2;
-    sy += (y[i] - my) ** 2;
-  }
-  return sxy / Math.sqrt(sx * sy);
-}
-
 const BICEPS = ['BIClong_r', 'BICshort_r', 'BRA_r'];
-
-const median = (xs: number[]): number => {
-  const s = [...xs].sort((a, b) => a - b);
-  return s.length % 2 ? s[s.length >> 1] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
-};
 
 describe('left and right are mirror images', () => {
   it('14_04 and its mirror image on a symmetric subject 14: every arm muscle X_l of one is X_r of the other', () => {
