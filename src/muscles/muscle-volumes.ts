@@ -1,7 +1,9 @@
 // Measured muscle volumes: the lower limb's, from Handsfield GG, Meyer CH, Hart JM, Abel MF, Blemker SS
 // (2014) "Relationships of 35 lower limb muscles to height and body mass quantified using MRI",
 // J Biomech 47(3):631-638. Per muscle, a linear regression on the total unilateral lower-limb muscle
-// volume (the paper's supplementary table):
+// volume (the paper's supplementary table; the coefficients below were transcribed from public code
+// that reproduces it, not read from the paper itself, and agree with the volumes Rajagopal's peak
+// forces imply within about 3 %):
 //   V_total = 47 * height * mass + 1285          cm^3, height in m, mass in kg
 //   V       = b1 * V_total + b2                  cm^3
 // taken at MyoSuite's reference subject, whose legs are Rajagopal et al. 2016's: 1.70 m, 75.337 kg
