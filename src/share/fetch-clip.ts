@@ -147,20 +147,50 @@ export function sniffClipText(
   return undefined;
 }
 
+/** One file being fetched: what every step's error names. */
+interface FetchJob {
+  url: string;
+  fileKind: ClipFileKind;
+  label: string;
+  options: FetchClipOptions;
+  /** Throws the ClipFetchError of `kind` (returns never, for `return fail(...)`). */
+  fail: (kind: ClipFetchErrorKind, message: string, status?: number, cause?: unknown) => never;
+}
+
 /** Fetch one ASF or AMC file as text. Rejects only with ClipFetchError. */
 export async function fetchClipText(
   url: string,
   fileKind: ClipFileKind,
   options: FetchClipOptions = {},
 ): Promise<FetchedClipFile> {
-  const label = FILE_LABEL[fileKind];
-  const maxBytes = options.maxBytes ?? MAX_CLIP_BYTES;
-  const stallMs = options.stallMs ?? FETCH_STALL_MS;
-  const signal = options.signal;
-  const fail = (kind: ClipFetchErrorKind, message: string, status?: number, cause?: unknown): never => {
-    throw new ClipFetchError(kind, url, fileKind, message, status, cause === undefined ? undefined : { cause });
+  const job: FetchJob = {
+    url,
+    fileKind,
+    label: FILE_LABEL[fileKind],
+    options,
+    fail(kind, message, status, cause) {
+      throw new ClipFetchError(kind, url, fileKind, message, status, cause === undefined ? undefined : { cause });
+    },
   };
+  const parsed = httpUrl(job);
+  if (options.signal?.aborted) return job.fail('aborted', `Loading the ${job.label} was cancelled.`);
+  const response = await request(job, parsed);
+  const total = checkResponse(job, response);
+  const finalUrl = response.url || parsed.href;
+  const { text, loaded } = await readBody(job, response, finalUrl, total);
+  const problem = sniffClipText(text, fileKind, true);
+  if (problem) {
+    const message =
+      text.trim() === ''
+        ? `${url} is empty; expected an ${fileKind.toUpperCase()} file.`
+        : `${url} is not an ${fileKind.toUpperCase()} file: ${problem.reason}.`;
+    return job.fail(problem.kind, message, response.status);
+  }
+  return { url: finalUrl, text, bytes: loaded };
+}
 
+/** The job's URL, parsed; only http and https. */
+function httpUrl({ url, label, fail }: FetchJob): URL {
   let parsed: URL;
   try {
     parsed = new URL(url);
@@ -173,13 +203,16 @@ export async function fetchClipText(
       `The ${label} link ${url} uses ${parsed.protocol}; only http and https links can be opened.`,
     );
   }
-  const fetchImpl = options.fetch ?? globalThis.fetch.bind(globalThis);
-  if (signal?.aborted) return fail('aborted', `Loading the ${label} was cancelled.`);
+  return parsed;
+}
 
-  let response: Response;
+/** The response's headers (a failure to get them named: cancelled, refused by CORS, or the network). */
+async function request({ url, label, options, fail }: FetchJob, parsed: URL): Promise<Response> {
+  const fetchImpl = options.fetch ?? globalThis.fetch.bind(globalThis);
+  const signal = options.signal;
   try {
     // No cookies: a public file needs none, and `Access-Control-Allow-Origin: *` only works without them.
-    response = await fetchImpl(parsed.href, { signal, credentials: 'omit', mode: 'cors', redirect: 'follow' });
+    return await fetchImpl(parsed.href, { signal, credentials: 'omit', mode: 'cors', redirect: 'follow' });
   } catch (e) {
     if (isAbort(e, signal)) return fail('aborted', `Loading the ${label} was cancelled.`, undefined, e);
     const pageOrigin = options.pageOrigin ?? (globalThis as { location?: { origin?: string } }).location?.origin;
@@ -200,8 +233,11 @@ export async function fetchClipText(
       e,
     );
   }
+}
 
-  const finalUrl = response.url || parsed.href;
+/** Checks the status and the declared size; returns the size to show progress against (undefined: unknown). */
+function checkResponse({ url, label, options, fail }: FetchJob, response: Response): number | undefined {
+  const maxBytes = options.maxBytes ?? MAX_CLIP_BYTES;
   const cancelBody = (): void => {
     void response.body?.cancel().catch(() => undefined);
   };
@@ -217,7 +253,6 @@ export async function fetchClipText(
       response.status,
     );
   }
-
   const lengthHeader = response.headers.get('content-length');
   const declared = lengthHeader !== null && /^\d+$/.test(lengthHeader.trim()) ? Number(lengthHeader) : undefined;
   if (declared !== undefined && declared > maxBytes) {
@@ -229,80 +264,73 @@ export async function fetchClipText(
     );
   }
   // With Content-Encoding the header counts compressed bytes, but the stream yields decoded ones.
-  let total = response.headers.get('content-encoding') ? undefined : declared;
+  return response.headers.get('content-encoding') ? undefined : declared;
+}
 
+/**
+ * Reads the body as UTF-8 text, reporting progress; cancels it when it stalls for stallMs, grows past
+ * maxBytes, or its first chunk is not the expected kind of file.
+ */
+async function readBody(
+  job: FetchJob,
+  response: Response,
+  finalUrl: string,
+  total: number | undefined,
+): Promise<{ text: string; loaded: number }> {
+  const { url, label, fileKind, options, fail } = job;
+  const maxBytes = options.maxBytes ?? MAX_CLIP_BYTES;
+  const stallMs = options.stallMs ?? FETCH_STALL_MS;
   const decoder = new TextDecoder('utf-8');
   const pieces: string[] = [];
   let loaded = 0;
-  let sniffed = false;
   options.onProgress?.({ url: finalUrl, loaded, total });
   const body = response.body;
-  if (body !== null) {
-    const reader = body.getReader();
-    try {
-      for (;;) {
-        const chunk = await readWithin(reader, stallMs);
-        if (chunk === STALLED) {
-          void reader.cancel().catch(() => undefined);
-          return fail(
-            'stalled',
-            `The ${label} at ${url} stopped arriving: no data for ${stallMs / 1000} s ` +
-              `(after ${formatBytes(loaded)}), so the download was cancelled.`,
-            response.status,
-          );
-        }
-        const { done, value } = chunk;
-        if (done) break;
-        loaded += value.byteLength;
-        if (loaded > maxBytes) {
-          void reader.cancel().catch(() => undefined);
-          return fail(
-            'too-large',
-            `The ${label} at ${url} is larger than ${formatBytes(maxBytes)}, the most that can be opened.`,
-            response.status,
-          );
-        }
-        pieces.push(decoder.decode(value, { stream: true }));
-        if (!sniffed) {
-          // Reject a web page or a binary at the first chunk instead of downloading all of it.
-          sniffed = true;
-          const problem = sniffClipText(pieces[0], fileKind, false);
-          if (problem) {
-            void reader.cancel().catch(() => undefined);
-            return fail(
-              problem.kind,
-              `${url} is not an ${fileKind.toUpperCase()} file: ${problem.reason}.`,
-              response.status,
-            );
-          }
-        }
-        if (total !== undefined && loaded > total) total = undefined; // the header lied; show indeterminate progress
-        options.onProgress?.({ url: finalUrl, loaded, total });
+  if (body === null) return { text: decoder.decode(), loaded };
+  const reader = body.getReader();
+  const cancel = (kind: ClipFetchErrorKind, message: string): never => {
+    void reader.cancel().catch(() => undefined);
+    return fail(kind, message, response.status);
+  };
+  try {
+    for (;;) {
+      const chunk = await readWithin(reader, stallMs);
+      if (chunk === STALLED) {
+        return cancel(
+          'stalled',
+          `The ${label} at ${url} stopped arriving: no data for ${stallMs / 1000} s ` +
+            `(after ${formatBytes(loaded)}), so the download was cancelled.`,
+        );
       }
-    } catch (e) {
-      if (e instanceof ClipFetchError) throw e;
-      if (isAbort(e, signal)) return fail('aborted', `Loading the ${label} was cancelled.`, undefined, e);
-      return fail(
-        'network',
-        `The connection broke while loading the ${label} at ${url} (after ${formatBytes(loaded)}).`,
-        response.status,
-        e,
-      );
-    } finally {
-      reader.releaseLock();
+      const { done, value } = chunk;
+      if (done) break;
+      loaded += value.byteLength;
+      if (loaded > maxBytes) {
+        return cancel(
+          'too-large',
+          `The ${label} at ${url} is larger than ${formatBytes(maxBytes)}, the most that can be opened.`,
+        );
+      }
+      pieces.push(decoder.decode(value, { stream: true }));
+      // Reject a web page or a binary at the first chunk instead of downloading all of it.
+      const problem = pieces.length === 1 ? sniffClipText(pieces[0], fileKind, false) : undefined;
+      if (problem) return cancel(problem.kind, `${url} is not an ${fileKind.toUpperCase()} file: ${problem.reason}.`);
+      if (total !== undefined && loaded > total) total = undefined; // the header lied; show indeterminate progress
+      options.onProgress?.({ url: finalUrl, loaded, total });
     }
+  } catch (e) {
+    if (e instanceof ClipFetchError) throw e;
+    if (isAbort(e, options.signal)) return fail('aborted', `Loading the ${label} was cancelled.`, undefined, e);
+    return fail(
+      'network',
+      `The connection broke while loading the ${label} at ${url} (after ${formatBytes(loaded)}).`,
+      response.status,
+      e,
+    );
+  } finally {
+    reader.releaseLock();
   }
   pieces.push(decoder.decode());
-  const text = pieces.join('');
-  const problem = sniffClipText(text, fileKind, true);
-  if (problem) {
-    const message =
-      text.trim() === ''
-        ? `${url} is empty; expected an ${fileKind.toUpperCase()} file.`
-        : `${url} is not an ${fileKind.toUpperCase()} file: ${problem.reason}.`;
-    return fail(problem.kind, message, response.status);
-  }
-  return { url: finalUrl, text, bytes: loaded };
+  return { text: pieces.join(''), loaded };
 }
 
 export interface PairProgress {
