@@ -352,9 +352,14 @@ function nextFrame(): Promise<void> {
   });
 }
 
+/** A problem of the link itself (a bad fragment value, a view this player lacks) as a share load reports it. */
+function linkError(code: string, message: string): ShareApplyError {
+  return { type: 'link', code, file: '', line: 0, message, reported: false };
+}
+
 /** A link's own problems (bad fragment values) as the errors a share load reports. */
 function linkErrors(problems: ReadonlyArray<{ key: string; message: string }>): ShareApplyError[] {
-  return problems.map((e) => ({ type: 'link', code: e.key, file: '', line: 0, message: e.message, reported: false }));
+  return problems.map((e) => linkError(e.key, e.message));
 }
 
 /**
@@ -367,8 +372,7 @@ export async function applyShareState(
   state: ShareState,
   errors: ShareApplyError[] = [],
 ): Promise<ShareApplyError[]> {
-  const problem = (code: string, message: string) =>
-    errors.push({ type: 'link', code, file: '', line: 0, message, reported: false });
+  const problem = (code: string, message: string) => errors.push(linkError(code, message));
   if (state.speed !== undefined) player.playbackRate = state.speed;
   if (state.view !== undefined) {
     if (player.viewModes.some((m) => m.id === state.view)) player.viewMode = state.view;
