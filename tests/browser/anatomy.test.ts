@@ -6,27 +6,19 @@
 // Regenerate the references after an intended visual change (and look at them):
 //   SINEW_UPDATE_REFERENCES=1 npx vitest run --project browser tests/browser/anatomy.test.ts
 
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
-
-import type { Browser, Page } from 'playwright-core';
+import type { Browser } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 
-import { type AppServer, installPageHelpers, launchBrowser, pauseAt, REPO_ROOT, serveTestPage } from './harness.ts';
+import { type AppServer, launchBrowser, pauseAt, serveTestPage } from './harness.ts';
 import { imageStats } from './image-compare.ts';
-
-const REFERENCE_DIR = join(REPO_ROOT, 'tests/browser/reference');
-const UPDATE = process.env.SINEW_UPDATE_REFERENCES === '1';
-const VIEWPORT = { width: 480, height: 640 };
+import { compareWithReference, openScreenshotPage } from './reference-shots.ts';
 
 let server: AppServer;
 let browser: Browser;
-let base = '';
 
 beforeAll(async () => {
   // The test page is built on its own: the app's build has no such page.
   server = await serveTestPage('tests/browser/pages/anatomy.html');
-  base = server.url;
   browser = await launchBrowser();
 });
 
@@ -37,26 +29,19 @@ afterAll(async () => {
 
 interface Shot {
   png: Buffer;
-  requests: string[];
+  foreign: string[];
   errors: string[];
   notices: string[];
 }
 
 async function shoot(query: string, seconds: number): Promise<Shot> {
-  const page: Page = await browser.newPage({ viewport: VIEWPORT });
-  await installPageHelpers(page);
-  const requests: string[] = [];
-  const errors: string[] = [];
-  page.on('request', (r) => requests.push(r.url()));
-  page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('console', (m) => {
-    if (m.type() === 'error') errors.push(m.text());
-  });
+  const { page, errors, foreign } = await openScreenshotPage(
+    browser,
+    server,
+    'tests/browser/pages/anatomy.html',
+    query,
+  );
   try {
-    await page.goto(new URL(`tests/browser/pages/anatomy.html?${query}`, base).href);
-    await page.waitForFunction(() => document.querySelector('sinew-player')!.figures.length > 0, null, {
-      timeout: 60_000,
-    });
     if (!query.includes('view=sticks'))
       await page.waitForFunction(() => window.anatomyLayers > 0, null, { timeout: 60_000 });
     await pauseAt(page, seconds);
@@ -66,7 +51,7 @@ async function shoot(query: string, seconds: number): Promise<Shot> {
     await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
     const png = await page.screenshot();
     const notices = await page.evaluate(() => window.anatomyNotices);
-    return { png, requests, errors, notices };
+    return { png, foreign: foreign(), errors, notices };
   } finally {
     await page.close();
   }
@@ -88,16 +73,8 @@ describe('anatomical bones in the player', () => {
       const shot = await shoot(view.query, view.time);
       expect(shot.errors).toEqual([]);
       expect(shot.notices).toEqual([]);
-      const origin = new URL(base).origin;
-      expect(shot.requests.filter((u) => !u.startsWith(origin) && !u.startsWith('data:'))).toEqual([]);
-      const file = join(REFERENCE_DIR, `anatomy-${view.name}.png`);
-      if (UPDATE) {
-        mkdirSync(REFERENCE_DIR, { recursive: true });
-        writeFileSync(file, shot.png);
-      }
-      if (!existsSync(file))
-        throw new Error(`${file} is missing: run with SINEW_UPDATE_REFERENCES=1 and look at the images`);
-      const stats = await analyse(shot.png, readFileSync(file));
+      expect(shot.foreign).toEqual([]);
+      const stats = await compareWithReference(browser, `anatomy-${view.name}`, shot.png);
       // The figure covers a few percent of the 480x640 view: thousands of bone pixels.
       expect(stats.bone).toBeGreaterThan(3000);
       // Software rendering here is deterministic; the tolerance absorbs small driver differences.

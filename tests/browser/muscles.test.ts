@@ -7,28 +7,14 @@
 // Regenerate the references after an intended visual change (and look at them):
 //   SINEW_UPDATE_REFERENCES=1 npx vitest run --project browser tests/browser/muscles.test.ts
 
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
-
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 
 import { parseAmc, parseAsf } from '../../src/formats/index.ts';
 import { buildSkeleton, computePose, createPose } from '../../src/kinematics/index.ts';
-import {
-  type AppServer,
-  fixtureText,
-  installPageHelpers,
-  launchBrowser,
-  pauseAt,
-  REPO_ROOT,
-  serveTestPage,
-} from './harness.ts';
+import { type AppServer, fixtureText, launchBrowser, pauseAt, serveTestPage } from './harness.ts';
 import { imageStats } from './image-compare.ts';
-
-const REFERENCE_DIR = join(REPO_ROOT, 'tests/browser/reference');
-const UPDATE = process.env.SINEW_UPDATE_REFERENCES === '1';
-const VIEWPORT = { width: 480, height: 640 };
+import { compareWithReference, openScreenshotPage } from './reference-shots.ts';
 
 /** Frame of 02_05 where the right elbow is most flexed (angle between humerus and radius from FK). */
 function maxElbowFlexion(): { frame: number; seconds: number; degrees: number } {
@@ -54,13 +40,11 @@ function maxElbowFlexion(): { frame: number; seconds: number; degrees: number } 
 
 let server: AppServer;
 let browser: Browser;
-let base = '';
 const flexion = maxElbowFlexion();
 
 beforeAll(async () => {
   // The test page is built on its own: the app's build has no such page.
   server = await serveTestPage('tests/browser/pages/muscles.html');
-  base = server.url;
   browser = await launchBrowser();
 });
 
@@ -71,7 +55,7 @@ afterAll(async () => {
 
 interface Shot {
   png: Buffer;
-  requests: string[];
+  foreign: string[];
   errors: string[];
   mode: string | null;
   /** Biceps (long head) and triceps (lateral head) of the right arm on the frame shown, metres. */
@@ -97,21 +81,14 @@ async function shoot(
   seconds: number,
   options: { noWorker?: boolean; turn?: number } = {},
 ): Promise<Shot> {
-  const page: Page = await browser.newPage({ viewport: VIEWPORT });
-  await installPageHelpers(page);
-  if (options.noWorker) await page.addInitScript('delete window.Worker;');
-  const requests: string[] = [];
-  const errors: string[] = [];
-  page.on('request', (r) => requests.push(r.url()));
-  page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('console', (m) => {
-    if (m.type() === 'error') errors.push(m.text());
-  });
+  const { page, errors, foreign } = await openScreenshotPage(
+    browser,
+    server,
+    'tests/browser/pages/muscles.html',
+    query,
+    options.noWorker ? (p) => p.addInitScript('delete window.Worker;') : undefined,
+  );
   try {
-    await page.goto(new URL(`tests/browser/pages/muscles.html?${query}`, base).href);
-    await page.waitForFunction(() => document.querySelector('sinew-player')!.figures.length > 0, null, {
-      timeout: 60_000,
-    });
     await page.waitForFunction(() => document.querySelector('sinew-player')!.muscleLayer(0) !== null, null, {
       timeout: 60_000,
     });
@@ -134,7 +111,7 @@ async function shoot(
         triceps: p.muscleState('TRIlat_r')!.length,
       };
     });
-    return { png, requests, errors, ...state };
+    return { png, foreign: foreign(), errors, ...state };
   } finally {
     await page.close();
   }
@@ -149,17 +126,6 @@ const VIEWS = [
   { name: 'flexion-back', query: 'cam=front', time: flexion.seconds, turn: 12 },
 ];
 
-async function compare(name: string, png: Buffer) {
-  const file = join(REFERENCE_DIR, `muscles-${name}.png`);
-  if (UPDATE) {
-    mkdirSync(REFERENCE_DIR, { recursive: true });
-    writeFileSync(file, png);
-  }
-  if (!existsSync(file))
-    throw new Error(`${file} is missing: run with SINEW_UPDATE_REFERENCES=1 and look at the images`);
-  return imageStats(browser, png, readFileSync(file));
-}
-
 describe('muscles in the player', () => {
   it('the punch clip really flexes the right elbow (the flexion frame comes from FK)', () => {
     expect(flexion.degrees).toBeGreaterThan(110);
@@ -172,10 +138,9 @@ describe('muscles in the player', () => {
       const shot = await shoot(`${view.query}&view=muscles`, view.time, view.turn ? { turn: view.turn } : {});
       shots.set(view.name, shot);
       expect(shot.errors).toEqual([]);
-      const origin = new URL(base).origin;
-      expect(shot.requests.filter((u) => !u.startsWith(origin) && !u.startsWith('data:'))).toEqual([]);
+      expect(shot.foreign).toEqual([]);
       expect(shot.mode).toBe('worker');
-      const stats = await compare(view.name, shot.png);
+      const stats = await compareWithReference(browser, `muscles-${view.name}`, shot.png);
       // Muscles and bones both cover thousands of the 480x640 pixels.
       expect(stats.muscle).toBeGreaterThan(2500);
       expect(stats.bone).toBeGreaterThan(2500);
@@ -198,7 +163,7 @@ describe('muscles in the player', () => {
     const shot = await shoot('cam=front&view=muscles', flexion.seconds, { noWorker: true });
     expect(shot.errors).toEqual([]);
     expect(shot.mode).toBe('main');
-    const stats = await compare('flexion-front', shot.png);
+    const stats = await compareWithReference(browser, 'muscles-flexion-front', shot.png);
     expect(stats.muscle).toBeGreaterThan(2500);
     expect(stats.differing).toBeLessThan(0.01);
     expect(stats.meanDiff).toBeLessThan(3);

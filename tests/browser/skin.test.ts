@@ -9,19 +9,14 @@
 // Regenerate the references after an intended visual change (and look at them):
 //   SINEW_UPDATE_REFERENCES=1 npx vitest run --project browser tests/browser/skin.test.ts
 
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { join } from 'node:path';
-
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 
-import { type AppServer, fixtureText, launchBrowser, pauseAt, REPO_ROOT, serveTestPage } from './harness.ts';
-import { imageStats } from './image-compare.ts';
+import { type AppServer, fixtureText, launchBrowser, pauseAt, serveTestPage } from './harness.ts';
 import type { SkinBulgeSeen, SkinCompare, SkinSilhouette } from './pages/skin-page.ts';
+import { compareWithReference, openScreenshotPage } from './reference-shots.ts';
 
-const REFERENCE_DIR = join(REPO_ROOT, 'tests/browser/reference');
-const UPDATE = process.env.SINEW_UPDATE_REFERENCES === '1';
-const VIEWPORT = { width: 480, height: 640 };
+const SKIN_PAGE = 'tests/browser/pages/skin.html';
 /** A salsa frame: arms forward, elbows bent, one knee bent. */
 const SALSA_SECONDS = 3;
 
@@ -29,7 +24,7 @@ let server: AppServer;
 let browser: Browser;
 
 beforeAll(async () => {
-  server = await serveTestPage('tests/browser/pages/skin.html');
+  server = await serveTestPage(SKIN_PAGE);
   browser = await launchBrowser();
 });
 
@@ -77,19 +72,8 @@ interface Shot {
 }
 
 async function shoot(query: string, seconds: number, check?: (page: Page) => Promise<void>): Promise<Shot> {
-  const page = await browser.newPage({ viewport: VIEWPORT });
-  const errors: string[] = [];
-  const requests: string[] = [];
-  page.on('request', (r) => requests.push(r.url()));
-  page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('console', (m) => {
-    if (m.type() === 'error') errors.push(m.text());
-  });
+  const { page, errors, foreign } = await openScreenshotPage(browser, server, SKIN_PAGE, query);
   try {
-    await page.goto(new URL(`tests/browser/pages/skin.html?${query}`, server.url).href);
-    await page.waitForFunction(() => document.querySelector('sinew-player')!.figures.length > 0, null, {
-      timeout: 60_000,
-    });
     await pauseAt(page, seconds);
     // The skin layer fetches its asset and fits: wait for skin-coloured pixels, then for a still picture.
     await page.waitForFunction(
@@ -104,22 +88,11 @@ async function shoot(query: string, seconds: number, check?: (page: Page) => Pro
       skin: await skinPixels(page),
       bulge: await page.evaluate(() => (window as unknown as { skinBulge: SkinBulgeSeen }).skinBulge),
       errors,
-      foreign: requests.filter((u) => !u.startsWith(server.origin) && !u.startsWith('data:')),
+      foreign: foreign(),
     };
   } finally {
     await page.close();
   }
-}
-
-async function compare(name: string, png: Buffer) {
-  const file = join(REFERENCE_DIR, `${name}.png`);
-  if (UPDATE) {
-    mkdirSync(REFERENCE_DIR, { recursive: true });
-    writeFileSync(file, png);
-  }
-  if (!existsSync(file))
-    throw new Error(`${file} is missing: run with SINEW_UPDATE_REFERENCES=1 and look at the images`);
-  return imageStats(browser, png, readFileSync(file));
 }
 
 describe('the skin in the player', () => {
@@ -154,7 +127,7 @@ describe('the skin in the player', () => {
           const shot = await shoot(`${query}view=${view}&cam=${cam}`, seconds);
           expect(shot.errors).toEqual([]);
           expect(shot.foreign).toEqual([]);
-          const stats = await compare(name, shot.png);
+          const stats = await compareWithReference(browser, name, shot.png);
           if (view === 'skin') {
             expect(shot.skin).toBeGreaterThan(5000); // an opaque body of skin tone
             expect(stats.muscle).toBeLessThan(200); // nothing of the muscles shows
@@ -196,12 +169,8 @@ describe('the skin in the player', () => {
   });
 
   it('the body-shape attributes reshape the skin, and bodyShape reflects them', async () => {
-    const page = await browser.newPage({ viewport: VIEWPORT });
+    const { page } = await openScreenshotPage(browser, server, SKIN_PAGE, 'rest=1&view=skin&cam=front');
     try {
-      await page.goto(new URL('tests/browser/pages/skin.html?rest=1&view=skin&cam=front', server.url).href);
-      await page.waitForFunction(() => document.querySelector('sinew-player')!.figures.length > 0, null, {
-        timeout: 60_000,
-      });
       await pauseAt(page, 0);
       await page.waitForFunction(() => document.querySelector('sinew-player')!.framesRendered > 0);
       await settle(page);
@@ -242,12 +211,8 @@ describe('the skin in the player', () => {
   });
 
   it("a non-CMU skeleton gets no skin and one notice with code 'skin'", async () => {
-    const page = await browser.newPage({ viewport: VIEWPORT });
+    const { page } = await openScreenshotPage(browser, server, SKIN_PAGE, 'rest=1&view=skin&cam=front');
     try {
-      await page.goto(new URL('tests/browser/pages/skin.html?rest=1&view=skin&cam=front', server.url).href);
-      await page.waitForFunction(() => document.querySelector('sinew-player')!.figures.length > 0, null, {
-        timeout: 60_000,
-      });
       const asf = fixtureText('synthetic/synthetic.asf');
       const amc = fixtureText('synthetic/synthetic.amc');
       await page.evaluate(
