@@ -19,7 +19,7 @@ import type { Pose, Skeleton, Units } from './types.ts';
 
 // Local copies: when a toolchain emits CommonJS (tsx does for Node scripts), each call through an
 // imported binding is a property-getter call, which is measurable in this per-bone loop.
-const { matrixToQuat, mul3, mul3T, quatToMatrix, rotateLeft, setIdentity } = rotation;
+const { matrixToQuat, mul3, mul3T, quatToMatrix, rotateLeft, setIdentity, SLERP_LERP_COS } = rotation;
 
 const INCH_IN_METRES = 0.0254;
 
@@ -422,7 +422,7 @@ export function computePoseAtTime(skeleton: Skeleton, motion: AmcData, seconds: 
       }
       let wa = beta;
       let wb = alpha;
-      if (cos < 0.9999995) {
+      if (cos < SLERP_LERP_COS) {
         const theta = Math.acos(cos);
         const sin = Math.sin(theta);
         wa = Math.sin(beta * theta) / sin;

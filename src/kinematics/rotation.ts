@@ -154,6 +154,9 @@ export function quatToMatrix(q: Float64Array, qo: number, m: Float64Array, mo: n
   m[mo + 8] = 1 - (xx + yy);
 }
 
+/** Above this cosine of the angle between two quaternions slerp uses normalised lerp (sin(theta) ~ 0). */
+export const SLERP_LERP_COS = 0.9999995;
+
 /**
  * Spherical interpolation along the shortest arc between unit quaternions a and b (q and -q are the
  * same rotation, so b is flipped when the two lie in opposite hemispheres). t = 0 gives a, t = 1 gives b.
@@ -184,7 +187,7 @@ export function slerp(
     bw = -bw;
   }
   let wa: number, wb: number;
-  if (cos > 0.9999995) {
+  if (cos > SLERP_LERP_COS) {
     // Nearly parallel: sin(theta) ~ 0, so normalised lerp is the accurate form.
     wa = 1 - t;
     wb = t;
