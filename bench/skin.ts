@@ -6,8 +6,14 @@
 //   skin deform CPU with bulge   the same with the muscles' bulge (src/skin/bulge.ts displaceBind first)
 //   skin bulge values            setBulge from a muscle frame's rings: what the main thread adds per
 //                                frame for the bulge (the vertex shader does the rest), us/frame
-//   skin fit                     fitSkin once per skeleton and body shape (setup), ms
-//   skin bulge binding           skinBulgeAtRest once per fit (setup; the rest muscle frame given), ms
+//   skin joint pushes            setSkinVolume: the volume correction's pushes from a pose (src/skin/volume.ts),
+//                                what the main thread adds per frame for it, us/frame
+//   skin fit                     fitSkin once per skeleton and body shape, with the volume binding (the
+//                                CLI's and the tests' path), ms
+//   skin fit main thread         fitSkin without the volume binding: what the app does on the main thread, ms
+//   skin binding (worker)        bindSkin: the volume correction and the bulge, once per fit, in the
+//                                skin-binding worker (src/workers/skin-bind-client.ts), ms
+//   skin bulge binding           skinBulgeAtRest once per fit (part of the above), ms
 //   skin ... heap growth         bytes allocated per frame by the per-frame path (0 = none)
 //   frame update / update+render / render submit 2 skeletons (skin | x-ray)   the player in Chromium
 //                                (bench/page-frame.ts with the skin view modes): 'x-ray' draws the
@@ -19,12 +25,15 @@ import { loadBodyModel } from '../src/anatomy/body-model-io.ts';
 import { parseAmc, parseAsf } from '../src/formats/index.ts';
 import { buildSkeleton, computePose, createPose } from '../src/kinematics/index.ts';
 import {
+  bindSkin,
   createSkinMuscles,
   createSkinPose,
   decodeSkinAsset,
   fitSkin,
   poseDualQuats,
   setBulge,
+  setSkinVolume,
+  skinBindInput,
   skinBulgeAtRest,
   updateSkinPose,
 } from '../src/skin/index.ts';
@@ -98,7 +107,27 @@ bench('skin bulge values heap growth', 'bytes/frame', () =>
   heapGrowth(n, (f) => setBulge(bulge, frameRings[f % frameRings.length])),
 );
 
+bench('skin joint pushes', 'us/frame', () => {
+  const t = timePerCall(() => {
+    for (let f = 0; f < n; f++) setSkinVolume(fit.volume, poses[f]);
+    return fit.volume.values;
+  });
+  return round((t / n) * 1e6);
+});
+
+bench('skin joint pushes heap growth', 'bytes/frame', () =>
+  heapGrowth(n, (f) => setSkinVolume(fit.volume, poses[f % n])),
+);
+
 bench('skin fit', 'ms', () => round(timePerCall(() => fitSkin(skeleton, asset)) * 1e3));
+
+bench('skin fit main thread', 'ms', () =>
+  round(timePerCall(() => fitSkin(skeleton, asset, 'meters', undefined, false)) * 1e3),
+);
+
+bench('skin binding (worker)', 'ms', () =>
+  round(timePerCall(() => bindSkin(skinBindInput(fit, restRings, muscleCount))) * 1e3),
+);
 
 bench('skin bone dual quaternions heap growth', 'bytes/frame', () =>
   heapGrowth(n, (f) => poseDualQuats(poses[f % n], fit.bindRotations, fit.bindOffsets, skeleton.boneCount, dq)),

@@ -47,12 +47,14 @@ import {
   setBulge,
   setSkinVolume,
   type SkinAsset,
+  type SkinBinding,
+  skinBindInput,
   type SkinBulge,
-  skinBulgeAtRest,
   type SkinFit,
   VOLUME_INFLUENCES,
 } from '../skin/index.ts';
 import { MuscleClient } from '../workers/muscle-client.ts';
+import { SkinBindClient } from '../workers/skin-bind-client.ts';
 import { ANATOMY_LAYER_ID } from './anatomy-layer.ts';
 import { fetchOnce } from './assets.ts';
 import {
@@ -93,14 +95,17 @@ export function loadSkinAsset(url: string = DEFAULT_SKIN_URL): Promise<SkinAsset
 const shapeKey = (s: BodyShape) => `${s.gender},${s.muscle},${s.weight}`;
 const fits = new WeakMap<Skeleton, Map<string, ReturnType<typeof fitSkin>>>();
 
-/** The skeleton's skin fit for a shape (metres), computed once and shared by both layers. */
+/**
+ * The skeleton's skin fit for a shape (metres), computed once and shared by both layers. Its volume
+ * correction is bound in the skin-binding worker (skinBindingFor); until then it pushes nothing.
+ */
 export function skinFitFor(skeleton: Skeleton, asset: SkinAsset, shape: BodyShape): ReturnType<typeof fitSkin> {
   let byShape = fits.get(skeleton);
   if (!byShape) fits.set(skeleton, (byShape = new Map<string, ReturnType<typeof fitSkin>>()));
   const key = shapeKey(shape);
   let fit = byShape.get(key);
   if (!fit) {
-    fit = fitSkin(skeleton, asset, 'meters', shape);
+    fit = fitSkin(skeleton, asset, 'meters', shape, false);
     // Keep a few shapes (the reader moving a slider), not every one ever tried.
     if (byShape.size >= 4) byShape.delete(byShape.keys().next().value!);
     byShape.set(key, fit);
@@ -126,7 +131,7 @@ export function setSkinShape(root: object, shape: BodyShape): void {
   const old = shapes.get(root) ?? NEUTRAL_SHAPE;
   shapes.set(root, { ...shape });
   if (shapeKey(old) === shapeKey(shape)) return;
-  for (const layer of live.get(root) ?? []) layer.setShape(shape);
+  for (const layer of live.get(root) ?? []) void layer.setShape(shape);
 }
 
 export function skinShapeOf(root: object): BodyShape {
@@ -240,13 +245,26 @@ export interface SkinMuscleSource {
   restRings: Float32Array;
 }
 
-const bulges = new WeakMap<SkinFit, SkinBulge>();
+const bindings = new WeakMap<SkinFit, Promise<SkinBinding>>();
+let binder: SkinBindClient | null = null;
 
-/** The fit's bulge binding, made once per fit (a new body shape is a new fit). */
-export function skinBulgeFor(fit: SkinFit, muscles: SkinMuscleSource): SkinBulge {
-  let bulge = bulges.get(fit);
-  if (!bulge) bulges.set(fit, (bulge = skinBulgeAtRest(fit, muscles.restRings, muscles.system.elements.length)));
-  return bulge;
+/**
+ * The fit's volume correction and bulge (src/skin/bind.ts), bound once per fit (a new body shape is a
+ * new fit) in the page's skin-binding worker: a few hundred milliseconds there instead of a pause
+ * here. Resolves once `fit.volume` holds the correction.
+ */
+export function skinBindingFor(fit: SkinFit, muscles: SkinMuscleSource | null): Promise<SkinBinding> {
+  let binding = bindings.get(fit);
+  if (!binding) {
+    binder ??= new SkinBindClient();
+    const input = skinBindInput(fit, muscles?.restRings ?? null, muscles?.system.elements.length ?? 0);
+    binding = binder.bind(input).then((b) => {
+      fit.volume = b.volume;
+      return b;
+    });
+    bindings.set(fit, binding);
+  }
+  return binding;
 }
 
 // ----------------------------------------------------------------------------------- layer
@@ -270,12 +288,16 @@ export class SkinLayer implements FigureLayer {
   /** Rings the bulge was last set from (the muscle layer's: new ones arrive as the worker answers). */
   private bulgeRings: Float32Array | null = null;
 
+  /** Bumped per setShape, so a slower binding of an older shape is dropped. */
+  private shapeRequest = 0;
+
   constructor(
     public fit: SkinFit,
     readonly look: SkinLook,
     private readonly asset: SkinAsset,
     private readonly ctx: FigureLayerContext,
-    private readonly muscles: SkinMuscleSource | null = null,
+    private readonly muscles: SkinMuscleSource | null,
+    binding: SkinBinding,
   ) {
     this.object.name = look === 'xray' ? SKIN_XRAY_LAYER_ID : SKIN_LAYER_ID;
     this.object.matrixAutoUpdate = false;
@@ -287,7 +309,7 @@ export class SkinLayer implements FigureLayer {
       muscleBulge: { value: new Float32Array(4 * vec4sFor(slots)) },
     };
     this.world = muscles ? new Float32Array(muscles.system.inputLength) : null;
-    this.bulge = muscles ? skinBulgeFor(fit, muscles) : null;
+    this.bulge = binding.bulge;
     this.geometry = skinGeometry(fit, this.bulge);
     if (look === 'opaque') this.buildOpaque(n);
     else this.buildXray(n);
@@ -390,13 +412,19 @@ export class SkinLayer implements FigureLayer {
     this.uniforms.muscleBulge.value.set(bulge.values);
   }
 
-  /** Refit for a new body shape (same skeleton): new bind positions, normals and bulge binding, same shader. */
-  setShape(shape: BodyShape): void {
+  /**
+   * Refit for a new body shape (same skeleton): new bind positions, normals, volume and bulge binding,
+   * same shader. The old shape stays on screen until the new one is bound.
+   */
+  async setShape(shape: BodyShape): Promise<void> {
     if (this.disposed) return;
+    const request = ++this.shapeRequest;
     const fit = skinFitFor(this.fit.skeleton, this.asset, shape);
     if (!fit.supported) return;
+    const binding = await skinBindingFor(fit, this.muscles);
+    if (this.disposed || request !== this.shapeRequest) return;
     this.fit = fit;
-    this.bulge = this.muscles ? skinBulgeFor(fit, this.muscles) : null;
+    this.bulge = binding.bulge;
     const old = this.geometry;
     this.geometry = skinGeometry(fit, this.bulge);
     for (const mesh of this.meshes) mesh.geometry = this.geometry;
@@ -462,7 +490,9 @@ function skinLayerKind(id: string, look: SkinLook, options: SkinLayerOptions): L
       // Both skin layers of a figure share its muscles.
       let source = sources.get(ctx.root);
       if (!source) sources.set(ctx.root, (source = loadSkinMuscles(ctx, options.modelUrl)));
-      const layer = new SkinLayer(fit, look, asset, ctx, await source);
+      const muscles = await source;
+      // Bound in the worker while the page goes on (both layers of a figure share the binding).
+      const layer = new SkinLayer(fit, look, asset, ctx, muscles, await skinBindingFor(fit, muscles));
       let set = live.get(ctx.root);
       if (!set) live.set(ctx.root, (set = new Set()));
       set.add(layer);

@@ -70,7 +70,7 @@ interface Candidate {
  * 3 per vertex), `rings` the muscle frame's rings (src/muscles/shape-layout.ts) at the same rest pose (metres).
  */
 export function bindSkinBulge(
-  fit: SkinFit,
+  fit: Pick<SkinFit, 'vertexCount' | 'perMetre' | 'bind' | 'triangles'>,
   restSkin: ArrayLike<number>,
   rings: ArrayLike<number>,
   muscleCount: number,

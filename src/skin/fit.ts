@@ -48,7 +48,7 @@ import type { Skeleton, Units } from '../kinematics/types.ts';
 import { SKIN_INFLUENCES, type SkinAsset } from './asset.ts';
 import { vertexNormals } from './mesh.ts';
 import { blendShape, type BodyShape, NEUTRAL_SHAPE } from './shape.ts';
-import { bindSkinVolume, type SkinVolume } from './volume.ts';
+import { bindSkinVolume, emptySkinVolume, type SkinVolume } from './volume.ts';
 
 export interface UnsupportedSkin {
   supported: false;
@@ -108,16 +108,25 @@ const SIDES = [
   ['r', 'Right', 'R'],
 ] as const;
 
-/** Fits the skin; an unsupported skeleton (no CMU bone names) gets a reason instead. */
+/**
+ * Fits the skin; an unsupported skeleton (no CMU bone names) gets a reason instead. `bindVolume`
+ * false leaves the volume correction empty (no push) for the caller to bind elsewhere
+ * (src/skin/bind.ts, in a worker: it is most of the cost).
+ */
 export function fitSkin(
   skeleton: Skeleton,
   asset: SkinAsset,
   units: Units = 'meters',
   shape: BodyShape = NEUTRAL_SHAPE,
+  bindVolume = true,
 ): SkinFit | UnsupportedSkin {
   const reason = unsupportedReason(skeleton);
   if (reason) return { supported: false, reason: reason.replace(/: showing the capsule skeleton$/, '') };
-  return new Fitter(skeleton, asset, units, shape).fit();
+  const fit = new Fitter(skeleton, asset, units, shape).fit();
+  return {
+    ...fit,
+    volume: bindVolume ? bindSkinVolume(fit) : emptySkinVolume(skeleton.boneCount, fit.vertexCount),
+  };
 }
 
 class Fitter {
@@ -178,7 +187,7 @@ class Fitter {
     this.rigTo[b] = target;
   }
 
-  fit(): SkinFit {
+  fit(): Omit<SkinFit, 'volume'> {
     this.subjectScale();
     const pelvis = this.mapPelvis();
     const thoraxEnd = this.mapSpine(pelvis.rootInRig);
@@ -221,7 +230,7 @@ class Fitter {
       bind[3 * v + 2] = z;
     }
     const jointList = this.fittedJoints(pelvis, F);
-    const fit: Omit<SkinFit, 'volume'> = {
+    return {
       supported: true,
       skeleton: this.skeleton,
       units: this.units,
@@ -239,7 +248,6 @@ class Fitter {
       subjectScale: this.k,
       perMetre: this.perMetre,
     };
-    return { ...fit, volume: bindSkinVolume(fit) };
   }
 
   /** k: ASF over rig lengths of thigh, shank, upper arm and forearm, both sides (as the bone fit). */

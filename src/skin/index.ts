@@ -2,6 +2,7 @@
 // Pure (no three.js, no DOM): runs in Node (CLI, tests), workers and the page.
 
 export * from './asset.ts';
+export * from './bind.ts';
 export * from './bulge.ts';
 export * from './dq.ts';
 export * from './fit.ts';

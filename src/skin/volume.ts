@@ -157,6 +157,20 @@ export function volumePush(volume: SkinVolume, v: number): number {
 
 // ------------------------------------------------------------------------------- binding
 
+/** No correction (a fit whose binding is still being computed elsewhere): every push 0. */
+export function emptySkinVolume(boneCount: number, vertexCount: number): SkinVolume {
+  return {
+    joints: new Int32Array(0),
+    parents: new Int32Array(0),
+    frames: new Float64Array(0),
+    coefficients: new Float64Array(0),
+    area: new Float64Array(0),
+    slots: new Uint8Array(VOLUME_INFLUENCES * vertexCount),
+    weights: new Float32Array(VOLUME_INFLUENCES * vertexCount),
+    values: new Float32Array(boneCount),
+  };
+}
+
 /** The per-joint models and the vertices' joints, for a fit (setup: once per fit, allocates). */
 export function bindSkinVolume(fit: VolumeFitInput): SkinVolume {
   const { skeleton, vertexCount: N } = fit;

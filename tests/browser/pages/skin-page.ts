@@ -29,6 +29,7 @@ import {
   loadSkinAsset,
   loadSkinMuscles,
   registerSkinViews,
+  skinBindingFor,
   skinFitFor,
   SkinLayer,
 } from '../../../src/render/skin-layer.ts';
@@ -75,7 +76,7 @@ async function compareGpuCpu(frame: number): Promise<SkinCompare> {
   };
   const muscles = await loadSkinMuscles(ctx, '/anatomy/myofullbody.json');
   if (!muscles) throw new Error('no muscles for the skin');
-  const layer = new SkinLayer(fit, 'opaque', asset, ctx, muscles);
+  const layer = new SkinLayer(fit, 'opaque', asset, ctx, muscles, await skinBindingFor(fit, muscles));
   layer.update(pose);
   const world = new Float32Array(muscles.system.inputLength);
   muscles.place(pose, world);
