@@ -34,7 +34,12 @@ import {
 } from 'three';
 
 import type { Pose, Skeleton } from '../kinematics/types.ts';
-import { createMuscleEvaluator, createMuscleFrame } from '../muscles/evaluate.ts';
+import {
+  createMuscleEvaluator,
+  createMuscleFrame,
+  type MuscleEvaluator,
+  type MuscleFrame,
+} from '../muscles/evaluate.ts';
 import type { MuscleSystem } from '../muscles/muscle-system.ts';
 import {
   type BodyShape,
@@ -132,6 +137,19 @@ export function setSkinShape(root: object, shape: BodyShape): void {
   shapes.set(root, { ...shape });
   if (shapeKey(old) === shapeKey(shape)) return;
   for (const layer of live.get(root) ?? []) void layer.setShape(shape);
+}
+
+/** Figure roots whose skins take the muscles on this thread, in the frame they draw (while recording). */
+const synchronousRoots = new WeakSet<object>();
+
+/**
+ * While a recording runs, a figure's skin ('skin' view: no muscle layer) evaluates its muscles on the
+ * main thread in update(), so every recorded frame shows the bulge of its own pose, not the worker's
+ * previous one (the muscle layer does the same for 'x-ray', src/embed/features/muscles.ts).
+ */
+export function setSkinSynchronous(root: object, on: boolean): void {
+  if (on) synchronousRoots.add(root);
+  else synchronousRoots.delete(root);
 }
 
 export function skinShapeOf(root: object): BodyShape {
@@ -287,6 +305,9 @@ export class SkinLayer implements FigureLayer {
   private readonly world: Float32Array | null;
   /** Rings the bulge was last set from (the muscle layer's: new ones arrive as the worker answers). */
   private bulgeRings: Float32Array | null = null;
+  /** The muscles on this thread, for recordings (setSkinSynchronous), made on first use. */
+  private syncEvaluator: MuscleEvaluator | null = null;
+  private syncFrame: MuscleFrame | null = null;
 
   /** Bumped per setShape, so a slower binding of an older shape is dropped. */
   private shapeRequest = 0;
@@ -380,6 +401,13 @@ export class SkinLayer implements FigureLayer {
     setSkinVolume(fit.volume, pose);
     this.uniforms.jointPush.value.set(fit.volume.values);
     if (!this.muscles || !this.world || this.shownMuscleLayer()) return;
+    this.muscles.place(pose, this.world);
+    if (synchronousRoots.has(this.ctx.root)) {
+      this.syncEvaluator ??= createMuscleEvaluator(this.muscles.system);
+      this.syncFrame ??= createMuscleFrame(this.muscles.system);
+      this.showMuscles(this.syncEvaluator.evaluate(this.world, this.syncFrame).rings);
+      return;
+    }
     // No muscle layer drawn with the skin: the skin asks for the muscles itself (never waits).
     if (!this.client) {
       this.client = new MuscleClient(this.muscles.system);
@@ -388,7 +416,6 @@ export class SkinLayer implements FigureLayer {
         this.ctx.invalidate();
       };
     }
-    this.muscles.place(pose, this.world);
     this.client.generate(this.world);
   }
 

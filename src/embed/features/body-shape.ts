@@ -6,8 +6,10 @@
 //   bodyShape   {gender, muscle, weight} read/write (writes the three attributes)
 //   event       bodyshapechange
 // (A figure whose skeleton is not CMU-style gets no skin: the notice feature tells, code 'skin'.)
+// While a recording runs (attribute `recording`) the skins take their muscles' bulge on the main
+// thread, in the very frame they draw (setSkinSynchronous).
 
-import { setSkinShape } from '../../render/skin-layer.ts';
+import { setSkinShape, setSkinSynchronous } from '../../render/skin-layer.ts';
 import { type BodyShape, NEUTRAL_SHAPE, parseShapeValue, SHAPE_KEYS } from '../../skin/shape.ts';
 import type { PlayerFigure } from '../figures.ts';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base.ts';
@@ -25,7 +27,7 @@ export interface BodyShapeApi {
 export function BodyShapeFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class BodyShapeMixin extends Base implements BodyShapeApi {
     static override get observedAttributes(): string[] {
-      return [...super.observedAttributes, ...Object.values(BODY_SHAPE_ATTRIBUTES)];
+      return [...new Set([...super.observedAttributes, ...Object.values(BODY_SHAPE_ATTRIBUTES), 'recording'])];
     }
 
     get bodyShape(): BodyShape {
@@ -45,6 +47,10 @@ export function BodyShapeFeature<T extends PlayerConstructor<SinewPlayerBase>>(B
 
     override attributeChangedCallback(name: string, old: string | null, value: string | null): void {
       super.attributeChangedCallback(name, old, value);
+      if (name === 'recording') {
+        for (const f of this.playerFigures) if (f.view) setSkinSynchronous(f.view.root, value !== null);
+        return;
+      }
       if (old === value || !Object.values(BODY_SHAPE_ATTRIBUTES).includes(name)) return;
       this.applyBodyShape();
       this.dispatchEvent(new Event('bodyshapechange', { bubbles: true, composed: true }));
@@ -52,7 +58,10 @@ export function BodyShapeFeature<T extends PlayerConstructor<SinewPlayerBase>>(B
 
     protected override figureViewCreated(figure: PlayerFigure): void {
       // Before the layers are built, so a skin is fitted once, in the right shape.
-      if (figure.view) setSkinShape(figure.view.root, this.bodyShape);
+      if (figure.view) {
+        setSkinShape(figure.view.root, this.bodyShape);
+        setSkinSynchronous(figure.view.root, this.hasAttribute('recording'));
+      }
       super.figureViewCreated(figure);
     }
 
