@@ -24,6 +24,7 @@
 import { BELLY_FIRST, BELLY_LAST, MUSCLE_STRIDE, RING, RING_STRIDE } from '../muscles/shape-layout.ts';
 import type { SkinFit } from './fit.ts';
 import { vertexAreas } from './mesh.ts';
+import { slotPush } from './push.ts';
 
 /** Muscles a skin vertex follows. */
 export const BULGE_INFLUENCES = 2;
@@ -234,11 +235,5 @@ const clampPush = (d: number) => Math.min(BULGE_LIMIT, Math.max(-BULGE_LIMIT, BU
 
 /** Vertex v's push along its normal this frame: sum_k weight_k values[slot_k] (pose units). */
 export function vertexPush(bulge: SkinBulge, v: number): number {
-  const { slots, weights, values } = bulge;
-  let push = 0;
-  for (let k = 0; k < BULGE_INFLUENCES; k++) {
-    const i = BULGE_INFLUENCES * v + k;
-    push += weights[i] * values[slots[i]];
-  }
-  return push;
+  return slotPush(bulge, BULGE_INFLUENCES, v);
 }

@@ -36,16 +36,19 @@
 // before the dual-quaternion blend, the same on the CPU (src/skin/pose.ts) and in the vertex shader
 // (src/render/skin-layer.ts).
 //
-// Rigid part (x -> R x + t): each triangle's signed tetrahedron det[a, b, c] / 6 becomes
+// Rigid part (x -> R x + t): each triangle's signed tetrahedron det[a, b, c] / 6 (closedMeshVolume's
+// term, src/anatomy/closed-mesh.ts) becomes
 //   det[Ra + t, Rb + t, Rc + t] / 6 = det[a, b, c] / 6 + t . R (a x b + b x c + c x a) / 6
 // so a rigid part's change is t . R S / 6 with S the sum of those cross products at rest.
 
+import { closedMeshVolume } from '../anatomy/closed-mesh.ts';
 import { createPose, restPose } from '../kinematics/fk.ts';
 import { matrixToQuat, mul3, rotateLeft, setIdentity } from '../kinematics/rotation.ts';
 import type { Pose, Skeleton, Units } from '../kinematics/types.ts';
 import { SKIN_INFLUENCES } from './asset.ts';
 import { DQ_STRIDE, poseDualQuats, skinPoints } from './dq.ts';
 import { vertexAreas } from './mesh.ts';
+import { slotPush } from './push.ts';
 
 /** Joints whose correction a vertex follows. */
 export const VOLUME_INFLUENCES = 2;
@@ -146,13 +149,7 @@ export function setSkinVolume(volume: SkinVolume, pose: Pose): void {
 
 /** Vertex v's push along its normal this frame: sum_k h_k values[joint_k] (pose units). */
 export function volumePush(volume: SkinVolume, v: number): number {
-  const { slots, weights, values } = volume;
-  let push = 0;
-  for (let k = 0; k < VOLUME_INFLUENCES; k++) {
-    const i = VOLUME_INFLUENCES * v + k;
-    push += weights[i] * values[slots[i]];
-  }
-  return push;
+  return slotPush(volume, VOLUME_INFLUENCES, v);
 }
 
 // ------------------------------------------------------------------------------- binding
@@ -389,8 +386,7 @@ class Band {
     const verts = new Int32Array(N);
     let nt = 0,
       nv = 0,
-      nb = 0,
-      det = 0;
+      nb = 0;
     for (let i = 0; i < t.length; i += 3) {
       const ka = kindOf[t[i]],
         kb = kindOf[t[i + 1]],
@@ -408,10 +404,8 @@ class Band {
         }
         tris[nt++] = local[v];
       }
-      det += determinant(restSkin, t[i], t[i + 1], t[i + 2]);
     }
     this.triangles = tris.slice(0, nt);
-    this.restDet = det;
     this.kind = new Uint8Array(nv);
     this.restPos = new Float64Array(3 * nv);
     this.posed = new Float64Array(3 * nv);
@@ -432,6 +426,7 @@ class Band {
       this.blendWeights.set(fit.weights.subarray(K * v, K * v + K), K * b);
       b++;
     }
+    this.restDet = 6 * closedMeshVolume(this.restPos, this.triangles);
   }
 
   /** Volume change with the bones' motions dq, the turning side moving by x -> R x + t. */
@@ -456,9 +451,7 @@ class Band {
       posed[o + 1] = blendOut[3 * k + 1];
       posed[o + 2] = blendOut[3 * k + 2];
     }
-    let det = 0;
-    const t = this.triangles;
-    for (let i = 0; i < t.length; i += 3) det += determinant(posed, t[i], t[i + 1], t[i + 2]);
+    const det = 6 * closedMeshVolume(posed, this.triangles);
     const s = this.sum;
     const rigid =
       tx * (r[0] * s[0] + r[1] * s[1] + r[2] * s[2]) +
@@ -466,20 +459,6 @@ class Band {
       tz * (r[6] * s[0] + r[7] * s[1] + r[8] * s[2]);
     return (det - this.restDet + rigid) / 6;
   }
-}
-
-/** det[a, b, c] of three points of p (3 per point). */
-function determinant(p: ArrayLike<number>, a: number, b: number, c: number): number {
-  const ax = p[3 * a],
-    ay = p[3 * a + 1],
-    az = p[3 * a + 2];
-  const bx = p[3 * b],
-    by = p[3 * b + 1],
-    bz = p[3 * b + 2];
-  const cx = p[3 * c],
-    cy = p[3 * c + 1],
-    cz = p[3 * c + 2];
-  return ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
 }
 
 /** out += a x b + b x c + c x a for three points of p. */
