@@ -59,14 +59,20 @@ export function loadMotion(dir: string, asfFile: string, amcFile: string): AmcDa
   return parseAmc(readFileSync(join(CMU, dir, amcFile), 'utf8'), asf, amcFile);
 }
 
-/** Every ASF/AMC pair in tests/fixtures/cmu: [dir, asf, amc]. */
+/**
+ * Every take in tests/fixtures/cmu: [dir, asf, amc]. A `__v2` file is the same take in another encoding
+ * (ATTRIBUTION.md: 02_01__v2.amc is 02_01 with CRLF line endings), so it is left out: counted twice,
+ * it would weigh that take double in the medians over clips.
+ */
 export function allClips(): Array<[string, string, string]> {
   const out: Array<[string, string, string]> = [];
   for (const dir of readdirSync(CMU, { withFileTypes: true }).filter((d) => d.isDirectory())) {
     const files = readdirSync(join(CMU, dir.name));
     const asf = files.find((f) => f.endsWith('.asf'));
     if (!asf) continue;
-    for (const amc of files.filter((f) => f.endsWith('.amc')).sort()) out.push([dir.name, asf, amc]);
+    for (const amc of files.filter((f) => f.endsWith('.amc') && !/__v\d+\.amc$/.test(f)).sort()) {
+      out.push([dir.name, asf, amc]);
+    }
   }
   return out;
 }
