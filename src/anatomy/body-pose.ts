@@ -358,3 +358,51 @@ export function updateBodyPose(fit: BodyFit, pose: Pose, out: BodyPose): BodyPos
   for (let b = 0; b < fit.bodyCount; b++) out.scales[b] = fit.worldScale[b]!;
   return out;
 }
+
+/** One figure's body pose for one fit, with the bone matrices it was computed from. */
+interface PosedBodies {
+  readonly bodies: BodyPose;
+  /** pose.world and pose.ends as they were at the last computation (valid once `computed`). */
+  readonly world: Float32Array;
+  readonly ends: Float32Array;
+  computed: boolean;
+}
+
+const shared = new WeakMap<Pose, WeakMap<BodyFit, PosedBodies>>();
+
+function samePose(pose: Pose, p: PosedBodies): boolean {
+  const w = pose.world;
+  const e = pose.ends;
+  if (!p.computed || w.length !== p.world.length || e.length !== p.ends.length) return false;
+  for (let k = 0; k < w.length; k++) if (w[k] !== p.world[k]) return false;
+  for (let k = 0; k < e.length; k++) if (e[k] !== p.ends[k]) return false;
+  return true;
+}
+
+/**
+ * The body pose of `pose` under `fit`, shared by everyone who asks for the same pose object and fit
+ * (a figure's bone meshes, muscles and skin in one frame): recomputed only when the pose's bone
+ * matrices or ends differ from those it was last computed from, so a frame computes it once however
+ * many layers draw it. Read-only for callers; valid until the pose changes. Allocation-free after the
+ * first call per pose and fit.
+ */
+export function sharedBodyPose(fit: BodyFit, pose: Pose): BodyPose {
+  let byFit = shared.get(pose);
+  if (!byFit) shared.set(pose, (byFit = new WeakMap()));
+  let p = byFit.get(fit);
+  if (!p) {
+    p = {
+      bodies: createBodyPose(fit),
+      world: new Float32Array(pose.world.length),
+      ends: new Float32Array(pose.ends.length),
+      computed: false,
+    };
+    byFit.set(fit, p);
+  }
+  if (samePose(pose, p)) return p.bodies;
+  updateBodyPose(fit, pose, p.bodies);
+  if (p.world.length === pose.world.length) p.world.set(pose.world);
+  if (p.ends.length === pose.ends.length) p.ends.set(pose.ends);
+  p.computed = p.world.length === pose.world.length && p.ends.length === pose.ends.length;
+  return p.bodies;
+}

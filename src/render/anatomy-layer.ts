@@ -30,7 +30,7 @@ import {
 import { type AnatomyAsset, decodeAnatomyAsset, type MeshAssetHeader } from '../anatomy/asset.ts';
 import { bodyAsfBone, type BodyFit, fitBodies, type UnsupportedBodies } from '../anatomy/body-fit.ts';
 import type { BodyModel, BodyPose } from '../anatomy/body-model.ts';
-import { createBodyPose, updateBodyPose } from '../anatomy/body-pose.ts';
+import { createBodyPose, sharedBodyPose } from '../anatomy/body-pose.ts';
 import type { BonesHeader } from '../anatomy/types.ts';
 import type { Pose, Skeleton } from '../kinematics/types.ts';
 import { bodyModelAssets, fetchOnce } from './assets.ts';
@@ -203,7 +203,8 @@ function frontSided(material: MeshPhysicalMaterial): MeshPhysicalMaterial {
 export class AnatomyBoneLayer implements FigureLayer {
   readonly object = new Group();
   readonly meshes: Mesh[] = [];
-  readonly bodyPose: BodyPose;
+  /** The bodies' world matrices of the last update (shared with the figure's other layers). */
+  bodyPose: BodyPose;
   /** Per mesh: the index of its MyoSuite body. */
   readonly meshBody: Int32Array;
   /** [open meshes (both faces), closed meshes (front faces)]. */
@@ -307,7 +308,7 @@ export class AnatomyBoneLayer implements FigureLayer {
   }
 
   update(pose: Pose): void {
-    updateBodyPose(this.fit, pose, this.bodyPose);
+    this.bodyPose = sharedBodyPose(this.fit, pose);
     const w = this.bodyPose.matrices;
     for (let i = 0; i < this.meshes.length; i++) {
       const mesh = this.meshes[i];

@@ -5,13 +5,13 @@
 //   registerMuscleViews();   // 'muscles' (anatomical bones + muscles) and 'muscles-only' view modes
 //   onMuscleLayer((layer, ctx) => ...)   // every muscle layer as it is built (the player's muscle
 //                                        // feature wires colour mode, filter and the clip track here)
-import { type BodyFit, fitBodies } from '../anatomy/body-fit.ts';
+import type { BodyFit } from '../anatomy/body-fit.ts';
 import type { BodyModel } from '../anatomy/body-model.ts';
-import { createBodyPose, updateBodyPose } from '../anatomy/body-pose.ts';
+import { createBodyPose, sharedBodyPose, updateBodyPose } from '../anatomy/body-pose.ts';
 import type { Skeleton } from '../kinematics/types.ts';
 import { createMuscleSystem } from '../muscles/muscle-system.ts';
 import type { MuscleClientOptions } from '../workers/muscle-client.ts';
-import { ANATOMY_LAYER_ID } from './anatomy-layer.ts';
+import { ANATOMY_LAYER_ID, bodyFitFor as anatomyBodyFitFor } from './anatomy-layer.ts';
 import { bodyModelAssets } from './assets.ts';
 import { type FigureLayerContext, type LayerKind, registerLayer, registerViewMode } from './layers.ts';
 import type { MuscleColorMode } from './muscle-colors.ts';
@@ -35,7 +35,6 @@ type MuscleLayerListener = (layer: MuscleLayer, ctx: FigureLayerContext) => void
 const listeners = new Set<MuscleLayerListener>();
 /** Built layers by figure root (a disposed figure's entry goes with its root). */
 const byRoot = new WeakMap<object, MuscleLayer>();
-const fits = new WeakMap<Skeleton, WeakMap<BodyModel, BodyFit>>();
 
 /** Called for every muscle layer built from now on (any player, any figure); returns an unsubscribe. */
 export function onMuscleLayer(listener: MuscleLayerListener): () => void {
@@ -54,23 +53,16 @@ export function loadBodyModelAsset(url: string = DEFAULT_BODY_MODEL_URL): Promis
   return bodyModelAssets.load(url);
 }
 
-/** The body fit of a skeleton to the model, made once per pair (metres). */
+/** The body fit of a skeleton to the model (the bone layer's, made once per pair, metres). */
 export function bodyFitFor(skeleton: Skeleton, model: BodyModel): BodyFit {
-  let byModel = fits.get(skeleton);
-  if (!byModel) fits.set(skeleton, (byModel = new WeakMap()));
-  let fit = byModel.get(model);
-  if (!fit) {
-    const made = fitBodies(skeleton, model, 'meters');
-    if (!made.supported) throw new Error(made.reason);
-    byModel.set(model, (fit = made));
-  }
+  const fit = anatomyBodyFitFor(skeleton, model);
+  if (!fit.supported) throw new Error(fit.reason);
   return fit;
 }
 
-/** The layer's placer: the figure's body pose for a pose, its matrices copied into the muscle input. */
+/** The layer's placer: the figure's body pose for a pose (shared with its bones), copied into the muscle input. */
 export function bodyPlacer(fit: BodyFit): BodyPlacer {
-  const bodyPose = createBodyPose(fit);
-  return (pose, out) => out.set(updateBodyPose(fit, pose, bodyPose).matrices);
+  return (pose, out) => out.set(sharedBodyPose(fit, pose).matrices);
 }
 
 /** The system of a fitted figure, sized by its rest body pose. */

@@ -10,7 +10,7 @@ import { closestOnMesh, type TriMesh } from '../../scripts/anatomy/mesh-ops.ts';
 import { parseStl } from '../../scripts/anatomy/stl.ts';
 import { BODY_DRIVEN, type BodyFit, fitBodies } from '../../src/anatomy/body-fit.ts';
 import { loadBodyModel } from '../../src/anatomy/body-model-io.ts';
-import { createBodyPose, updateBodyPose } from '../../src/anatomy/body-pose.ts';
+import { createBodyPose, sharedBodyPose, updateBodyPose } from '../../src/anatomy/body-pose.ts';
 import { quatRotate } from '../../src/anatomy/math.ts';
 import { applyCouplings, createModelFk, modelForwardKinematics, restQpos } from '../../src/anatomy/model-fk.ts';
 import { type AmcData, type AsfData, parseAmc, parseAsf } from '../../src/formats/index.ts';
@@ -292,5 +292,29 @@ describe('body pose on every CMU skeleton', () => {
     const m = out.matrices;
     computePose(sub.skeleton, sub.clip, 3, pose);
     expect(updateBodyPose(fit, pose, out).matrices).toBe(m);
+  });
+
+  it('shares one body pose per pose and fit: computed again only when the pose changes', () => {
+    const sub = subjects[0];
+    const fit = fitOf(sub);
+    const pose: Pose = createPose(sub.skeleton);
+    const own = createBodyPose(fit);
+    computePose(sub.skeleton, sub.clip, 3, pose);
+    const first = sharedBodyPose(fit, pose);
+    expect(Array.from(first.matrices)).toEqual(Array.from(updateBodyPose(fit, pose, own).matrices));
+    // Asked again for the same pose (another layer of the same frame): the same numbers, not
+    // recomputed (a mark written into them stays).
+    first.matrices[0] = 123;
+    expect(sharedBodyPose(fit, pose)).toBe(first);
+    expect(first.matrices[0]).toBe(123);
+    // Another frame in the same pose object: recomputed.
+    computePose(sub.skeleton, sub.clip, 40, pose);
+    const next = sharedBodyPose(fit, pose);
+    expect(next).toBe(first);
+    expect(Array.from(next.matrices)).toEqual(Array.from(updateBodyPose(fit, pose, own).matrices));
+    // Another pose object is its own entry.
+    const other: Pose = createPose(sub.skeleton);
+    computePose(sub.skeleton, sub.clip, 3, other);
+    expect(sharedBodyPose(fit, other)).not.toBe(first);
   });
 });
