@@ -183,9 +183,11 @@ const INSTRUMENT = `
         for (let i = 0; i < data.length && seen.size < 64; i += 4 * 7) seen.add((data[i] >> 3) * 1024 + (data[i + 1] >> 3) * 32 + (data[i + 2] >> 3));
         return seen.size;
       };
-      // Late in a long session, a <video> may report 'seeked' before its frame can be drawn (the
-      // picture comes out flat; the same bytes decode to the figure in a fresh page): seek to the
-      // same time again, a few times. A recording that really is flat stays flat on every try.
+      // Late in a 30-minute session (rounds 53 to 105), a recording's middle frame has come out of
+      // the page's <video> as one flat colour while the same bytes, kept and decoded in a fresh page,
+      // show the figure at every frame, and no WebGL context was lost. Seeking again, as here, did
+      // not always help (round 53: five tries): the cause is not found yet. A recording that really
+      // is flat stays flat on every try.
       let count = colours();
       let redecoded = 0;
       while (count <= 2 && source !== undefined && source.tagName === 'VIDEO' && redecoded < 4) {
@@ -197,6 +199,11 @@ const INSTRUMENT = `
       return { base64: btoa(binary), width, height, duration, colours: count, redecoded };
     } finally {
       URL.revokeObjectURL(url);
+      // Let the <video> give its decoder back now, not when it is collected.
+      if (source !== undefined && source.tagName === 'VIDEO') {
+        source.removeAttribute('src');
+        source.load();
+      }
     }
   };
 })();
