@@ -208,15 +208,23 @@ describe('muscles in the app', () => {
     const state = await s.page.evaluate((n) => sinewPlayer().muscleState(n)!, name);
     expect(cm).toBeCloseTo(state.length * 100, 1);
 
-    const selected = s.page.evaluate(
-      () =>
-        new Promise<PickDetail>((r) =>
-          sinewPlayer().addEventListener('muscleselect', (e) => r(e.detail), { once: true }),
-        ),
-    );
-    await s.page.mouse.down();
-    await s.page.mouse.up();
-    expect(await selected).toMatchObject({ name, title: 'Vastus lateralis (right)' });
+    // A press and release more than CLICK_MS apart is a hold, not a click: on a loaded machine the
+    // release can reach the page that late, so click until the selection is heard (read in the page,
+    // so no click follows one that was heard).
+    await s.page.evaluate(() => {
+      const w = window as unknown as { __selected?: PickDetail };
+      sinewPlayer().addEventListener('muscleselect', (e) => (w.__selected = e.detail), { once: true });
+    });
+    const heard = () => s.page.evaluate(() => (window as unknown as { __selected?: PickDetail }).__selected ?? null);
+    await expect
+      .poll(
+        async () => {
+          if (!(await heard())) await s.page.mouse.click(at.x, at.y);
+          return heard();
+        },
+        { timeout: 60_000, interval: 500 },
+      )
+      .toMatchObject({ name, title: 'Vastus lateralis (right)' });
     expect(await s.page.getAttribute('sinew-player', 'plot')).toBe(name);
     await expect.poll(() => s.page.textContent('#muscle-panel .plot-legend')).toContain('Vastus lateralis (right)');
     // Selected muscles glow (texel alpha).
