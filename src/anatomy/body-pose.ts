@@ -362,7 +362,7 @@ export function updateBodyPose(fit: BodyFit, pose: Pose, out: BodyPose): BodyPos
 /** One figure's body pose for one fit, with the bone matrices it was computed from. */
 interface PosedBodies {
   readonly bodies: BodyPose;
-  /** pose.world and pose.ends as they were at the last computation (valid once `computed`). */
+  /** pose.world and pose.ends at the last computation (a pose's arrays keep their length). */
   readonly world: Float32Array;
   readonly ends: Float32Array;
   computed: boolean;
@@ -371,9 +371,9 @@ interface PosedBodies {
 const shared = new WeakMap<Pose, WeakMap<BodyFit, PosedBodies>>();
 
 function samePose(pose: Pose, p: PosedBodies): boolean {
+  if (!p.computed) return false;
   const w = pose.world;
   const e = pose.ends;
-  if (!p.computed || w.length !== p.world.length || e.length !== p.ends.length) return false;
   for (let k = 0; k < w.length; k++) if (w[k] !== p.world[k]) return false;
   for (let k = 0; k < e.length; k++) if (e[k] !== p.ends[k]) return false;
   return true;
@@ -401,8 +401,8 @@ export function sharedBodyPose(fit: BodyFit, pose: Pose): BodyPose {
   }
   if (samePose(pose, p)) return p.bodies;
   updateBodyPose(fit, pose, p.bodies);
-  if (p.world.length === pose.world.length) p.world.set(pose.world);
-  if (p.ends.length === pose.ends.length) p.ends.set(pose.ends);
-  p.computed = p.world.length === pose.world.length && p.ends.length === pose.ends.length;
+  p.world.set(pose.world);
+  p.ends.set(pose.ends);
+  p.computed = true;
   return p.bodies;
 }

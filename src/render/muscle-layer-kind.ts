@@ -7,7 +7,7 @@
 //                                        // feature wires colour mode, filter and the clip track here)
 import type { BodyFit } from '../anatomy/body-fit.ts';
 import type { BodyModel } from '../anatomy/body-model.ts';
-import { createBodyPose, sharedBodyPose, updateBodyPose } from '../anatomy/body-pose.ts';
+import { sharedBodyPose } from '../anatomy/body-pose.ts';
 import type { Skeleton } from '../kinematics/types.ts';
 import { createMuscleSystem } from '../muscles/muscle-system.ts';
 import type { MuscleClientOptions } from '../workers/muscle-client.ts';
@@ -67,8 +67,7 @@ export function bodyPlacer(fit: BodyFit): BodyPlacer {
 
 /** The system of a fitted figure, sized by its rest body pose. */
 export function muscleSystemFor(fit: BodyFit, rest: FigureLayerContext['rest']): ReturnType<typeof createMuscleSystem> {
-  const bodyPose = updateBodyPose(fit, rest, createBodyPose(fit));
-  return createMuscleSystem(fit.model, bodyPose.scales);
+  return createMuscleSystem(fit.model, sharedBodyPose(fit, rest).scales);
 }
 
 export function muscleLayerKind(options: MuscleLayerKindOptions = {}): LayerKind {

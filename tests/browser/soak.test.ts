@@ -175,28 +175,15 @@ const INSTRUMENT = `
         duration = v.duration;
       }
       const ctx = new OffscreenCanvas(width, height).getContext('2d');
-      const colours = () => {
-        ctx.clearRect(0, 0, width, height);
-        ctx.drawImage(source, 0, 0);
-        const data = ctx.getImageData(0, 0, width, height).data;
-        const seen = new Set();
-        for (let i = 0; i < data.length && seen.size < 64; i += 4 * 7) seen.add((data[i] >> 3) * 1024 + (data[i + 1] >> 3) * 32 + (data[i + 2] >> 3));
-        return seen.size;
-      };
-      // Late in a 30-minute session (rounds 53 to 105), a recording's middle frame has come out of
+      ctx.drawImage(source, 0, 0);
+      const data = ctx.getImageData(0, 0, width, height).data;
+      const colours = new Set();
+      for (let i = 0; i < data.length && colours.size < 64; i += 4 * 7) colours.add((data[i] >> 3) * 1024 + (data[i + 1] >> 3) * 32 + (data[i + 2] >> 3));
+      // Late in a 30-minute session (rounds 53 to 105) a recording's middle frame has come out of
       // the page's <video> as one flat colour while the same bytes, kept and decoded in a fresh page,
-      // show the figure at every frame, and no WebGL context was lost. Seeking again, as here, did
-      // not always help (round 53: five tries): the cause is not found yet. A recording that really
-      // is flat stays flat on every try.
-      let count = colours();
-      let redecoded = 0;
-      while (count <= 2 && source !== undefined && source.tagName === 'VIDEO' && redecoded < 4) {
-        redecoded++;
-        source.currentTime = source.duration / 2;
-        await new Promise((resolve) => (source.onseeked = resolve));
-        count = colours();
-      }
-      return { base64: btoa(binary), width, height, duration, colours: count, redecoded };
+      // show the figure at every frame, and no WebGL context was lost; seeking again did not help.
+      // The cause is not found yet: a failure keeps the bytes (keepRecording) to look at.
+      return { base64: btoa(binary), width, height, duration, colours: colours.size };
     } finally {
       URL.revokeObjectURL(url);
       // Let the <video> give its decoder back now, not when it is collected.
@@ -221,8 +208,6 @@ interface Recording {
   height: number;
   duration: number;
   colours: number;
-  /** How many times the middle frame was decoded again because it came out flat. */
-  redecoded: number;
   /** WebGL contexts the browser took in the recording's frame so far (not given back by a player). */
   lostContexts: number;
 }
@@ -427,8 +412,7 @@ function keepRecording(rec: Recording): string {
 function expectValid(r: RoundResult): void {
   const rec = r.recording;
   const what =
-    `round ${rec.round}: ${r.where} ${rec.format} of the ${rec.view} view, decoded ${rec.redecoded + 1} times, ` +
-    `${rec.lostContexts} contexts lost so far` +
+    `round ${rec.round}: ${r.where} ${rec.format} of the ${rec.view} view, ${rec.lostContexts} contexts lost so far` +
     (rec.colours > 2 ? '' : `; bytes in ${keepRecording(rec)}`);
   expect([rec.width, rec.height], what).toEqual([REC.width, REC.height]);
   // A real picture: the figure on its background, not one flat colour.
@@ -494,8 +478,7 @@ describe(`soak: the app and ${WIDGETS} lazy widgets, ${Math.round(SOAK_MS / 1000
       const formats = new Set(results.map((r) => `${r.where === 'app' ? 'app' : 'widget'} ${r.recording.format}`));
       console.log(
         `soak: ${results.length} rounds (${[...formats].join(', ')}), heap ${heapStart.toFixed(1)} -> ${heapEnd.toFixed(1)} MB, ` +
-          `WebGL ${JSON.stringify(glStart)} -> ${JSON.stringify(glEnd)}, ${lost} contexts taken by the browser, ` +
-          `${results.reduce((n, r) => n + r.recording.redecoded, 0)} flat video decodes redone`,
+          `WebGL ${JSON.stringify(glStart)} -> ${JSON.stringify(glEnd)}, ${lost} contexts taken by the browser`,
       );
       expect(heapEnd - heapStart).toBeLessThan(MAX_HEAP_GROWTH_MB);
       expect(glEnd.contexts).toBe(glStart.contexts);

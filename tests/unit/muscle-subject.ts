@@ -12,6 +12,7 @@ import { parseAmc, parseAsf } from '../../src/formats/index.ts';
 import type { AmcData } from '../../src/formats/types.ts';
 import { buildSkeleton, createPose, restPose } from '../../src/kinematics/index.ts';
 import type { Pose, Skeleton } from '../../src/kinematics/types.ts';
+import { createMuscleEvaluator, createMuscleFrame } from '../../src/muscles/evaluate.ts';
 import { createMuscleSystem, type MuscleSystem } from '../../src/muscles/muscle-system.ts';
 import { fixturePath } from '../fixture-path.ts';
 
@@ -39,9 +40,15 @@ export function muscleSubject(dir: string, asfFile: string): MuscleSubject {
   let s = subjects.get(key);
   if (s) return s;
   const path = join(CMU, dir, asfFile);
-  const skeleton = buildSkeleton(parseAsf(readFileSync(path, 'utf8'), path));
+  s = subjectOf(buildSkeleton(parseAsf(readFileSync(path, 'utf8'), path)), path);
+  subjects.set(key, s);
+  return s;
+}
+
+/** The muscle chain of any skeleton (`label` names it in an unsupported-skeleton error). */
+export function subjectOf(skeleton: Skeleton, label: string): MuscleSubject {
   const fit = fitBodies(skeleton, bodyModel(), 'meters');
-  if (!fit.supported) throw new Error(`${path}: ${fit.reason}`);
+  if (!fit.supported) throw new Error(`${label}: ${fit.reason}`);
   const bodyPose = createBodyPose(fit);
   const rest = restPose(skeleton, createPose(skeleton, 'meters'));
   const system = createMuscleSystem(fit.model, updateBodyPose(fit, rest, bodyPose).scales);
@@ -49,9 +56,26 @@ export function muscleSubject(dir: string, asfFile: string): MuscleSubject {
     out.set(updateBodyPose(fit, pose, bodyPose).matrices);
     return out;
   };
-  s = { skeleton, fit, system, rest, place };
-  subjects.set(key, s);
-  return s;
+  return { skeleton, fit, system, rest, place };
+}
+
+/** What a test needs to evaluate a subject's muscles frame by frame: evaluator, frame, pose, input, names. */
+export function muscleRig(subject: MuscleSubject) {
+  const { system, skeleton } = subject;
+  return {
+    evaluator: createMuscleEvaluator(system),
+    frame: createMuscleFrame(system),
+    pose: createPose(skeleton, 'meters'),
+    world: new Float32Array(system.inputLength),
+    index: new Map(system.elements.map((e, i) => [e.name, i])),
+  };
+}
+
+/** Appends v to the series under key. */
+export function appendTo(series: Map<string, number[]>, key: string, v: number): void {
+  let values = series.get(key);
+  if (!values) series.set(key, (values = []));
+  values.push(v);
 }
 
 export function loadMotion(dir: string, asfFile: string, amcFile: string): AmcData {

@@ -6,12 +6,20 @@
 // offsets, so clips are not pooled), median over those clips, both sides.
 import { describe, expect, it } from 'vitest';
 
-import { computePose, createPose } from '../../src/kinematics/index.ts';
+import { computePose } from '../../src/kinematics/index.ts';
 import type { Pose, Skeleton } from '../../src/kinematics/types.ts';
-import { createMuscleEvaluator, createMuscleFrame } from '../../src/muscles/evaluate.ts';
 import { PARAM, PARAM_STRIDE } from '../../src/muscles/muscle-set.ts';
 import { METRIC, METRIC_STRIDE } from '../../src/muscles/shape-layout.ts';
-import { allClips, boneAngle, correlation, loadMotion, median, muscleSubject } from './muscle-subject.ts';
+import {
+  allClips,
+  appendTo,
+  boneAngle,
+  correlation,
+  loadMotion,
+  median,
+  muscleRig,
+  muscleSubject,
+} from './muscle-subject.ts';
 
 /** Every CHECK_EVERY-th frame of every clip is evaluated. */
 const CHECK_EVERY = 15;
@@ -33,7 +41,7 @@ const MUSCLES = ['BIClong', 'BICshort', 'BRA', 'TRIlat', 'TRImed', 'vaslat', 'va
 /** Per clip: its series of angles and strains, by key ('elbow_r', 'BIClong_r', ...). */
 const clips: Array<Map<string, number[]>> = [];
 let series = new Map<string, number[]>();
-const record = (key: string, v: number): void => void (series.get(key) ?? series.set(key, []).get(key)!).push(v);
+const record = (key: string, v: number): void => appendTo(series, key, v);
 const volume = { worst: 0, where: '', frames: 0, finite: true };
 
 describe('all muscles on every shared CMU clip', () => {
@@ -42,11 +50,7 @@ describe('all muscles on every shared CMU clip', () => {
       const subject = muscleSubject(dir, asf);
       const motion = loadMotion(dir, asf, amc);
       const { system, skeleton } = subject;
-      const evaluator = createMuscleEvaluator(system);
-      const frame = createMuscleFrame(system);
-      const pose = createPose(skeleton, 'meters');
-      const world = new Float32Array(system.inputLength);
-      const index = new Map(system.elements.map((e, i) => [e.name, i]));
+      const { evaluator, frame, pose, world, index } = muscleRig(subject);
       const n = system.elements.length;
       expect(n).toBe(416);
       series = new Map();

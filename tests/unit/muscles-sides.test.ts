@@ -11,23 +11,22 @@ import { join } from 'node:path';
 
 import { describe, expect, it } from 'vitest';
 
-import { fitBodies } from '../../src/anatomy/body-fit.ts';
-import { createBodyPose, updateBodyPose } from '../../src/anatomy/body-pose.ts';
 import { parseAmc, parseAsf } from '../../src/formats/index.ts';
 import type { AmcData, AsfBone, AsfData, Dof } from '../../src/formats/types.ts';
-import { buildSkeleton, computePose, createPose, restPose } from '../../src/kinematics/index.ts';
-import { createMuscleEvaluator, createMuscleFrame } from '../../src/muscles/evaluate.ts';
-import { createMuscleSystem } from '../../src/muscles/muscle-system.ts';
+import { buildSkeleton, computePose } from '../../src/kinematics/index.ts';
+import { createMuscleFrame } from '../../src/muscles/evaluate.ts';
 import { METRIC, METRIC_STRIDE } from '../../src/muscles/shape-layout.ts';
 import {
   allClips,
-  bodyModel,
+  appendTo,
   boneAngle,
   CMU,
   correlation,
   loadMotion,
   median,
+  muscleRig,
   muscleSubject,
+  subjectOf,
 } from './muscle-subject.ts';
 
 const MIDLINE = new Set(['root', 'lowerback', 'upperback', 'thorax', 'lowerneck', 'upperneck', 'head']);
@@ -97,17 +96,11 @@ describe('left and right are mirror images', () => {
     const asf = symmetricAsf(parseAsf(readFileSync(join(CMU, '14', '14.asf'), 'utf8'), '14.asf'));
     const motion = parseAmc(readFileSync(join(CMU, '14', '14_04.amc'), 'utf8'), asf, '14_04.amc');
     const mirrored = mirrorMotion(motion);
-    const skeleton = buildSkeleton(asf);
-    const fit = fitBodies(skeleton, bodyModel(), 'meters');
-    if (!fit.supported) throw new Error(fit.reason);
-    const bodyPose = createBodyPose(fit);
-    const scales = updateBodyPose(fit, restPose(skeleton, createPose(skeleton, 'meters')), bodyPose).scales;
-    const system = createMuscleSystem(fit.model, scales);
-    const evaluator = createMuscleEvaluator(system);
+    const subject = subjectOf(buildSkeleton(asf), 'symmetric 14.asf');
+    const { skeleton, fit, system } = subject;
+    const { evaluator, pose, index } = muscleRig(subject);
     const frames = [createMuscleFrame(system), createMuscleFrame(system)];
     const world = [new Float32Array(system.inputLength), new Float32Array(system.inputLength)];
-    const pose = createPose(skeleton, 'meters');
-    const index = new Map(system.elements.map((e, i) => [e.name, i]));
     // The shoulder girdle and the arm: every right muscle of the upper limb.
     const arm = system.elements.filter((e) => e.side === 'r' && e.region === 'upper');
     expect(arm.map((e) => e.name)).toEqual(expect.arrayContaining(['BIClong_r', 'BICshort_r', 'BRA_r', 'DELT1_r']));
@@ -122,7 +115,7 @@ describe('left and right are mirror images', () => {
     for (let f = 0; f < motion.frameCount; f += 30) {
       [motion, mirrored].forEach((m, k) => {
         computePose(skeleton, m, f, pose);
-        world[k].set(updateBodyPose(fit, pose, bodyPose).matrices);
+        subject.place(pose, world[k]);
         evaluator.evaluate(world[k], frames[k]);
       });
       // Body b_r of the clip against b_l of the mirror: origins mirrored (x negated).
@@ -160,14 +153,10 @@ describe('the biceps follows the elbow on both sides once the shoulders stop mov
     for (const [dir, asf, amc] of allClips()) {
       const subject = muscleSubject(dir, asf);
       const motion = holdBones(loadMotion(dir, asf, amc), HELD);
-      const { system, skeleton } = subject;
-      const evaluator = createMuscleEvaluator(system);
-      const frame = createMuscleFrame(system);
-      const pose = createPose(skeleton, 'meters');
-      const world = new Float32Array(system.inputLength);
-      const index = new Map(system.elements.map((e, i) => [e.name, i]));
+      const { skeleton } = subject;
+      const { evaluator, frame, pose, world, index } = muscleRig(subject);
       const series = new Map<string, number[]>();
-      const record = (key: string, v: number): void => void (series.get(key) ?? series.set(key, []).get(key)!).push(v);
+      const record = (key: string, v: number): void => appendTo(series, key, v);
       for (let f = 0; f < motion.frameCount; f += 30) {
         computePose(skeleton, motion, f, pose);
         evaluator.evaluate(subject.place(pose, world), frame);
