@@ -3,12 +3,15 @@
 // src/anatomy/asset.ts. Each mesh is stored in its MyoSuite body's frame (the geom's pos/quat/scale
 // applied), so a body's world matrix (BodyPose) places it.
 //
-// What the build does to the meshes: welds corners (exact positions), merges the two halves of the
-// pelvis into one mesh, decimates the densest ones (quadric error, hand bones to 600 triangles, others
-// to at most 4000, the ribcage to 12000: the STL files carry up to 21000 triangles for bones a few
-// centimetres long), smooths normals and quantises as the asset format does. The left arm's meshes
-// are the right arm's mirrored (the model reuses the right STL files with scale 1 1 -1); they are
-// stored as mirrors (no data), after checking that the body-frame geometry is exactly that mirror.
+// What the build does to the meshes: welds corners (exact positions), closes the cracked ones whose
+// cracks, inner walls, fins, misturned triangles and holes it can close (mesh-repair.ts: the radius,
+// clavicle, humerus, pelvis, foot, toes, mandible, pisiform and the little finger's distal phalanx),
+// merges the two halves of the pelvis into one mesh, decimates the densest ones (quadric error,
+// hand bones to 600 triangles, others to at most 4000, the ribcage to 12000: the STL files carry up
+// to 21000 triangles for bones a few centimetres long), smooths normals and quantises as the asset
+// format does. The left arm's meshes are the right arm's mirrored (the model reuses the right STL
+// files with scale 1 1 -1); they are stored as mirrors (no data), after checking that the
+// body-frame geometry is exactly that mirror.
 
 import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
@@ -20,6 +23,7 @@ import { quatRotate } from '../../src/anatomy/math.ts';
 import type { AnatomyMeshInfo, AnatomySourceFile, BonesHeader, Side } from '../../src/anatomy/types.ts';
 import { MYOSUITE_CREDIT } from './body-model-build.ts';
 import { decimate, smoothNormals, type TriMesh, weld } from './mesh-ops.ts';
+import { closeMesh } from './mesh-repair.ts';
 import { parseStl } from './stl.ts';
 
 /** Sinew's mesh name and label for a MyoSuite bone geom (paired bones `<bone>_<l|r>`, single ones plain). */
@@ -75,6 +79,14 @@ const sideOf = (name: string): Side => (name.endsWith('_l') ? 'left' : name.ends
 
 const HAND =
   /^(lunate|scaphoid|pisiform|triquetrum|capitate|trapezium|trapezoid|hamate|metacarpal\d|thumb_|index_|middle_|ring_|little_)/;
+
+/**
+ * Widest crack closeMesh zips (metres): the radius's slits are up to 1.6 mm wide, its triangles'
+ * edges 3 to 30 mm long.
+ */
+const CRACK = 0.002;
+/** Widest hole closeMesh fills (metres, its rim's box diagonal): the radius's distal one is 2.2 cm. */
+const HOLE = 0.03;
 
 function triangleBudget(name: string, triangles: number): number {
   if (name === 'ribcage') return Math.min(triangles, 12000);
@@ -172,7 +184,9 @@ export function buildBones(srcDir: string, model: BodyModel, bodyModel: { file: 
   const stored = new Map<string, TriMesh>();
   let before = 0;
   for (const [name, { bone, mesh, files }] of byName) {
-    const welded = weld(mesh, 1e-9).mesh;
+    const closed = closeMesh(weld(mesh, 1e-9).mesh, CRACK, HOLE);
+    const welded = closed.mesh;
+    if (closed.repaired) log.push(`closed the cracks and holes of ${name}`);
     before += welded.triangles.length / 3;
     const right = name.endsWith('_l') ? stored.get(`${name.slice(0, -2)}_r`) : undefined;
     const body = model.bodies[bone.body].name;

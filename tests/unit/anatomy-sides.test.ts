@@ -29,13 +29,26 @@ describe('closed and open bone meshes', () => {
     expect(isClosedSurface([])).toBe(false);
   });
 
-  it('the asset: the skull, ribcage, scapulae and pelvis are open, femurs, vertebrae and most hand bones closed', () => {
+  it('the asset: the skull, ribcage and scapulae are open, femurs, pelvis, vertebrae and most hand bones closed', () => {
     const geometry = anatomyGeometries(asset);
     const closed = new Map(geometry.map((g) => [g.name, g.userData.closed as boolean]));
-    // Counted from the asset's indices (every edge used twice): 76 of 101.
-    expect([...closed.values()].filter(Boolean)).toHaveLength(76);
-    for (const name of ['skull', 'ribcage', 'scapula_r', 'scapula_l', 'pelvis']) expect(closed.get(name)).toBe(false);
-    for (const name of ['femur_r', 'femur_l', 'patella_r', 'capitate_r', 'capitate_l', 'T7', 'L3', 'sacrum'])
+    // Counted from the asset's indices (every edge used twice): 89 of 101 (the radii, clavicles, feet,
+    // humeri, ulnae, tibiae and pelvis closed at build time: mesh-repair.ts; the toes, mandible, pisiforms and distal
+    // little phalanges closed there too, but pinched, an edge on four triangles, so drawn two-sided).
+    expect([...closed.values()].filter(Boolean)).toHaveLength(89);
+    for (const name of ['skull', 'ribcage', 'scapula_r', 'scapula_l', 'toes_r']) expect(closed.get(name)).toBe(false);
+    for (const name of [
+      'femur_r',
+      'femur_l',
+      'patella_r',
+      'capitate_r',
+      'capitate_l',
+      'T7',
+      'L3',
+      'sacrum',
+      'pelvis',
+      'humerus_l',
+    ])
       expect(closed.get(name)).toBe(true);
   });
 
@@ -66,7 +79,7 @@ describe('closed and open bone meshes', () => {
     const layer = new AnatomyBoneLayer(fit, asset, anatomyGeometries(asset), tint);
     const [open, closed] = layer.batches;
     expect(open!.instanceCount + closed!.instanceCount).toBe(101);
-    expect(closed!.instanceCount).toBe(76);
+    expect(closed!.instanceCount).toBe(89);
     expect(closed!.material.side).toBe(FrontSide);
     expect(open!.material.side).toBe(DoubleSide);
     expect(layer.meshes.every((m) => !m.visible)).toBe(true);
