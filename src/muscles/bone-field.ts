@@ -11,9 +11,15 @@
 //   path through the 26-neighbour node graph (edges h, h sqrt 2, h sqrt 3), iterated to its fixed
 //   point (the same distances whatever the sweep order, so mirrored bodies stay mirror images);
 // - its sign: negative inside any of the body's meshes (tibia and fibula overlap), inside one mesh
-//   where a ray along +x from the node crosses it an odd number of times (the crossings counted per
-//   row, a running parity along it). Parity, not the winding number: some of the shipped meshes are
-//   not consistently wound (the radius: 70 open edges, a signed volume of 0.6 cm^3).
+//   where most of the six rays from the node along -x, +x, -y, +y, -z, +z cross it an odd number of
+//   times (the crossings counted per row of the grid, a running parity along it). 5 of the 101
+//   shipped meshes are open (the ribcage between its ribs, the skull, cervical spine and scapulae:
+//   scripts/anatomy/mesh-repair.ts) and some not consistently wound (the cervical spine: 96 open
+//   edges, 35 used twice the same way), so neither one ray's parity nor the winding number will do:
+//   a ray out through a hole flips the parity of its whole row, which along +x alone marked 90 nodes
+//   up to 6.1 cm from any bone inside (72 in the torso; 136 while 19 meshes were open). The vote
+//   marks none (against the generalized winding number, Jacobson et al. 2013, in
+//   tests/unit/muscles-bone-field-sign.test.ts), and on a closed mesh it is the plain parity.
 // - the gradient of the signed distance by central differences (one-sided at the grid's faces), the
 //   surface's outward normal near it.
 // Sampling interpolates all four trilinearly, so distance and normal are continuous in space. Outside
@@ -57,7 +63,7 @@ export interface BoneField {
   cell: number;
 }
 
-/** One bone mesh in its body's frame (metres), closed and wound outward. */
+/** One bone mesh in its body's frame (metres), wound outward (closed or not: the sign, above). */
 export interface BoneMesh {
   body: number;
   positions: ArrayLike<number>;
@@ -199,11 +205,8 @@ function bodyGrid(
   graphDistances(grid, dist);
   const inside = new Uint8Array(dist.length);
   const crossings = new Uint8Array(dist.length);
-  for (const mesh of meshes) {
-    crossings.fill(0);
-    rowCrossings(mesh, grid, crossings);
-    markInside(grid, crossings, inside);
-  }
+  const votes = new Uint8Array(dist.length);
+  for (const mesh of meshes) markInside(mesh, grid, crossings, votes, inside);
   for (let i = 0; i < dist.length; i++) if (inside[i]) dist[i] = -dist[i];
   return withGradients(grid, dist);
 }
@@ -217,6 +220,9 @@ interface Lattice {
   nz: number;
   h: number;
 }
+
+/** Inside takes more than half of the six rays' votes. */
+const VOTES_TIE = 3;
 
 const closest = new Float64Array(3);
 
@@ -272,25 +278,19 @@ function closestOnTriangle(
   const acx = p[c] - p[a],
     acy = p[c + 1] - p[a + 1],
     acz = p[c + 2] - p[a + 2];
-  const apx = x - p[a],
-    apy = y - p[a + 1],
-    apz = z - p[a + 2];
-  const d1 = abx * apx + aby * apy + abz * apz;
-  const d2 = acx * apx + acy * apy + acz * apz;
+  vertexDots(p, a, x, y, z, abx, aby, abz, acx, acy, acz, dots);
+  const d1 = dots[0];
+  const d2 = dots[1];
   if (d1 <= 0 && d2 <= 0) return point(out, p, a, 0, 0, 0, 0, 0, 0, 0, 0);
-  const bpx = x - p[b],
-    bpy = y - p[b + 1],
-    bpz = z - p[b + 2];
-  const d3 = abx * bpx + aby * bpy + abz * bpz;
-  const d4 = acx * bpx + acy * bpy + acz * bpz;
+  vertexDots(p, b, x, y, z, abx, aby, abz, acx, acy, acz, dots);
+  const d3 = dots[0];
+  const d4 = dots[1];
   if (d3 >= 0 && d4 <= d3) return point(out, p, b, 0, 0, 0, 0, 0, 0, 0, 0);
   const vc = d1 * d4 - d3 * d2;
   if (vc <= 0 && d1 >= 0 && d3 <= 0) return point(out, p, a, d1 / (d1 - d3), abx, aby, abz, 0, 0, 0, 0);
-  const cpx = x - p[c],
-    cpy = y - p[c + 1],
-    cpz = z - p[c + 2];
-  const d5 = abx * cpx + aby * cpy + abz * cpz;
-  const d6 = acx * cpx + acy * cpy + acz * cpz;
+  vertexDots(p, c, x, y, z, abx, aby, abz, acx, acy, acz, dots);
+  const d5 = dots[0];
+  const d6 = dots[1];
   if (d6 >= 0 && d5 <= d6) return point(out, p, c, 0, 0, 0, 0, 0, 0, 0, 0);
   const vb = d5 * d2 - d1 * d6;
   if (vb <= 0 && d2 >= 0 && d6 <= 0) return point(out, p, a, 0, 0, 0, 0, d2 / (d2 - d6), acx, acy, acz);
@@ -301,6 +301,30 @@ function closestOnTriangle(
   }
   const denom = 1 / (va + vb + vc);
   return point(out, p, a, vb * denom, abx, aby, abz, vc * denom, acx, acy, acz);
+}
+
+const dots = new Float64Array(2);
+
+/** ((x, y, z) - p[v]) . ab and . ac into out[0], out[1] (Ericson's d1 .. d6, one vertex's pair). */
+function vertexDots(
+  p: ArrayLike<number>,
+  v: number,
+  x: number,
+  y: number,
+  z: number,
+  abx: number,
+  aby: number,
+  abz: number,
+  acx: number,
+  acy: number,
+  acz: number,
+  out: Float64Array,
+): void {
+  const px = x - p[v];
+  const py = y - p[v + 1];
+  const pz = z - p[v + 2];
+  out[0] = abx * px + aby * py + abz * pz;
+  out[1] = acx * px + acy * py + acz * pz;
 }
 
 /** out := p[o] + s e + t f. */
@@ -362,50 +386,106 @@ function graphDistances(g: Lattice, dist: Float64Array): void {
   }
 }
 
-/** Nodes inside one mesh (odd crossings before them along their row) marked in `inside`. */
-function markInside(g: Lattice, crossings: Uint8Array, inside: Uint8Array): void {
-  for (let row = 0; row < g.ny * g.nz; row++) {
-    let odd = 0;
-    for (let i = row * g.nx; i < (row + 1) * g.nx; i++) {
-      odd ^= crossings[i] & 1;
-      if (odd) inside[i] = 1;
-    }
+/**
+ * The nodes inside one mesh marked in `inside`: those where most of the six rays along -x, +x, -y,
+ * +y, -z, +z cross it an odd number of times. A ray's crossings are counted along the node's row,
+ * those before the node for one direction, those from it on for the other (the row's total parity
+ * against the one before: the two agree on a row that crosses the mesh an even number of times, and
+ * on a row through a hole, odd, they disagree). Only the nodes of the mesh's box are looked at: one
+ * outside it along an axis has no crossings on its rows along the other two, so at most one vote.
+ */
+function markInside(mesh: BoneMesh, g: Lattice, crossings: Uint8Array, votes: Uint8Array, inside: Uint8Array): void {
+  const { nx, ny } = g;
+  const [i0, i1, j0, j1, k0, k1] = meshBox(mesh, g);
+  const first = [i0, j0, k0];
+  const last = [i1, j1, k1];
+  const stride = [1, nx, nx * ny];
+  const row = (j: number, k: number): number => (k * ny + j) * nx;
+  for (let k = k0; k <= k1; k++) for (let j = j0; j <= j1; j++) votes.fill(0, row(j, k) + i0, row(j, k) + i1 + 1);
+  for (let u = 0; u < 3; u++) {
+    for (let k = k0; k <= k1; k++) for (let j = j0; j <= j1; j++) crossings.fill(0, row(j, k) + i0, row(j, k) + i1 + 1);
+    rowCrossings(mesh, g, u, crossings);
+    const s = stride[u];
+    // The parity of the crossings up to each node along its row, in memory order (the node one
+    // step back along u comes first).
+    for (let k = k0; k <= k1; k++)
+      for (let j = j0; j <= j1; j++)
+        for (let i = i0, at = row(j, k) + i0; i <= i1; i++, at++) {
+          const c = u === 0 ? i : u === 1 ? j : k;
+          crossings[at] = c > first[u] ? (crossings[at] & 1) ^ crossings[at - s] : crossings[at] & 1;
+        }
+    for (let k = k0; k <= k1; k++)
+      for (let j = j0; j <= j1; j++)
+        for (let i = i0, at = row(j, k) + i0; i <= i1; i++, at++) {
+          const c = u === 0 ? i : u === 1 ? j : k;
+          const before = crossings[at];
+          votes[at] += before + (before ^ crossings[at + (last[u] - c) * s]);
+        }
   }
+  for (let k = k0; k <= k1; k++)
+    for (let j = j0; j <= j1; j++)
+      for (let at = row(j, k) + i0; at <= row(j, k) + i1; at++) if (votes[at] > VOTES_TIE) inside[at] = 1;
 }
 
-/** Every triangle's crossings of the grid's x rows, counted at the first node past each. */
-function rowCrossings(mesh: BoneMesh, g: Lattice, crossings: Uint8Array): void {
+/** The nodes round a mesh (first and last along x, y, z), those its crossings are counted at. */
+function meshBox(mesh: BoneMesh, g: Lattice): number[] {
+  const p = mesh.positions;
+  const o = [g.x0, g.y0, g.z0];
+  const n = [g.nx, g.ny, g.nz];
+  const box: number[] = [];
+  for (let c = 0; c < 3; c++) {
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (let v = c; v < p.length; v += 3) {
+      lo = Math.min(lo, p[v]);
+      hi = Math.max(hi, p[v]);
+    }
+    box.push(Math.max(0, Math.floor((lo - o[c]) / g.h)), Math.min(n[c] - 1, Math.ceil((hi - o[c]) / g.h)));
+  }
+  return box;
+}
+
+/**
+ * Every triangle's crossings of the grid's rows along axis u (0 x, 1 y, 2 z), counted at the first
+ * node past each.
+ */
+function rowCrossings(mesh: BoneMesh, g: Lattice, u: number, crossings: Uint8Array): void {
   const { positions: p, indices } = mesh;
+  const o = [g.x0, g.y0, g.z0];
+  const n = [g.nx, g.ny, g.nz];
+  const stride = [1, g.nx, g.nx * g.ny];
+  const v = (u + 1) % 3;
+  const w = (u + 2) % 3;
   for (let t = 0; t < indices.length; t += 3) {
     const a = 3 * indices[t];
     const b = 3 * indices[t + 1];
     const c = 3 * indices[t + 2];
-    const ay = p[a + 1],
-      az = p[a + 2],
-      by = p[b + 1],
-      bz = p[b + 2],
-      cy = p[c + 1],
-      cz = p[c + 2];
-    // Twice the signed area in (y, z): its sign is the outward normal's x.
-    const area = (by - ay) * (cz - az) - (bz - az) * (cy - ay);
+    const av = p[a + v],
+      aw = p[a + w],
+      bv = p[b + v],
+      bw = p[b + w],
+      cv = p[c + v],
+      cw = p[c + w];
+    // Twice the signed area in (v, w): its sign is the outward normal's u.
+    const area = (bv - av) * (cw - aw) - (bw - aw) * (cv - av);
     if (area === 0) continue;
-    const j0 = Math.max(0, Math.ceil((Math.min(ay, by, cy) - g.y0) / g.h));
-    const j1 = Math.min(g.ny - 1, Math.floor((Math.max(ay, by, cy) - g.y0) / g.h));
-    const k0 = Math.max(0, Math.ceil((Math.min(az, bz, cz) - g.z0) / g.h));
-    const k1 = Math.min(g.nz - 1, Math.floor((Math.max(az, bz, cz) - g.z0) / g.h));
+    const j0 = Math.max(0, Math.ceil((Math.min(av, bv, cv) - o[v]) / g.h));
+    const j1 = Math.min(n[v] - 1, Math.floor((Math.max(av, bv, cv) - o[v]) / g.h));
+    const k0 = Math.max(0, Math.ceil((Math.min(aw, bw, cw) - o[w]) / g.h));
+    const k1 = Math.min(n[w] - 1, Math.floor((Math.max(aw, bw, cw) - o[w]) / g.h));
     for (let k = k0; k <= k1; k++) {
       for (let j = j0; j <= j1; j++) {
-        const y = g.y0 + j * g.h;
-        const z = g.z0 + k * g.h;
-        // Barycentric weights of (y, z) in the projected triangle; half-open edges so a row through
+        const y = o[v] + j * g.h;
+        const z = o[w] + k * g.h;
+        // Barycentric weights of (v, w) in the projected triangle; half-open edges so a row through
         // an edge shared by two triangles counts once.
-        const wa = edge(by, bz, cy, cz, y, z, area);
-        const wb = edge(cy, cz, ay, az, y, z, area);
-        const wc = edge(ay, az, by, bz, y, z, area);
+        const wa = edge(bv, bw, cv, cw, y, z, area);
+        const wb = edge(cv, cw, av, aw, y, z, area);
+        const wc = edge(av, aw, bv, bw, y, z, area);
         if (wa < 0 || wb < 0 || wc < 0) continue;
-        const x = (wa * p[a] + wb * p[b] + wc * p[c]) / (wa + wb + wc);
-        const i = Math.max(0, Math.ceil((x - g.x0) / g.h));
-        if (i < g.nx) crossings[(k * g.ny + j) * g.nx + i]++;
+        const x = (wa * p[a + u] + wb * p[b + u] + wc * p[c + u]) / (wa + wb + wc);
+        const i = Math.max(0, Math.ceil((x - o[u]) / g.h));
+        if (i < n[u]) crossings[i * stride[u] + j * stride[v] + k * stride[w]]++;
       }
     }
   }
@@ -446,13 +526,19 @@ function withGradients(g: Lattice, dist: Float64Array): Float32Array {
   return out;
 }
 
+/** Where sampleBoneField writes the cell of the clamped point (i, j, k) in its io, after the gradient. */
+export const SAMPLE_CELL = 4;
+/** Floats of one sample in the caller's io (sampleBoneField): point and reach in, distance, gradient and cell out. */
+export const SAMPLE_FLOATS = SAMPLE_CELL + 3;
+
 /**
  * The field of grid g at a body-frame point: io[at..at + 2] the point and io[at + 3] a reach in,
  * io[at] the signed distance (metres, negative inside) and io[at + 1..at + 3] its gradient (body
- * frame, not normalised) out, trilinear in the grid's nodes. A point at least the reach away gets no
- * gradient (zero), and one more than the reach outside the grid only its distance to the grid (a
- * lower bound). Floats through the
- * slots, not arguments: a float passed to a call V8 does not inline is boxed (shape.ts).
+ * frame, not normalised) out, trilinear in the grid's nodes, and io[at + SAMPLE_CELL..+ 2] the cell
+ * (node indices i, j, k of its low corner) the clamped point lies in. A point at least the reach
+ * away gets no gradient (zero), and one more than the reach outside the grid only its distance to
+ * the grid (a lower bound). Floats through the slots, not arguments: a float passed to a call V8
+ * does not inline is boxed (shape.ts).
  */
 export function sampleBoneField(field: BoneField, g: number, io: Float64Array, at: number): void {
   const x = io[at];
@@ -471,18 +557,21 @@ export function sampleBoneField(field: BoneField, g: number, io: Float64Array, a
   const fx = Math.min(nx - 1, Math.max(0, (x - origins[o]) / h));
   const fy = Math.min(ny - 1, Math.max(0, (y - origins[o + 1]) / h));
   const fz = Math.min(nz - 1, Math.max(0, (z - origins[o + 2]) / h));
+  const i = Math.min(nx - 2, fx | 0);
+  const j = Math.min(ny - 2, fy | 0);
+  const k = Math.min(nz - 2, fz | 0);
+  io[at + SAMPLE_CELL] = i;
+  io[at + SAMPLE_CELL + 1] = j;
+  io[at + SAMPLE_CELL + 2] = k;
   const ex = x - (origins[o] + fx * h);
   const ey = y - (origins[o + 1] + fy * h);
   const ez = z - (origins[o + 2] + fz * h);
   const away = Math.sqrt(ex * ex + ey * ey + ez * ez);
+  io[at + 1] = io[at + 2] = io[at + 3] = 0;
   if (away > reach) {
     io[at] = away;
-    io[at + 1] = io[at + 2] = io[at + 3] = 0;
     return;
   }
-  const i = Math.min(nx - 2, fx | 0);
-  const j = Math.min(ny - 2, fy | 0);
-  const k = Math.min(nz - 2, fz | 0);
   const tx = fx - i;
   const ty = fy - j;
   const tz = fz - k;
@@ -490,24 +579,22 @@ export function sampleBoneField(field: BoneField, g: number, io: Float64Array, a
   const sx = NODE_STRIDE_;
   const sy = nx * NODE_STRIDE_;
   const sz = nx * ny * NODE_STRIDE_;
-  const base = (dims[d + 3] + (k * ny + j) * nx + i) * NODE_STRIDE_;
+  const p = (dims[d + 3] + (k * ny + j) * nx + i) * NODE_STRIDE_;
   // The distance first, the gradient only where the distance is within the reach (one loop, no
   // helper: a float returned from a call V8 does not inline is boxed).
   for (let c = 0; c < NODE_STRIDE_; c++) {
-    const p = base + c;
-    const x00 = nodes[p] + (nodes[p + sx] - nodes[p]) * tx;
-    const x10 = nodes[p + sy] + (nodes[p + sy + sx] - nodes[p + sy]) * tx;
-    const x01 = nodes[p + sz] + (nodes[p + sz + sx] - nodes[p + sz]) * tx;
-    const x11 = nodes[p + sz + sy] + (nodes[p + sz + sy + sx] - nodes[p + sz + sy]) * tx;
+    const q = p + c;
+    const x00 = nodes[q] + (nodes[q + sx] - nodes[q]) * tx;
+    const x10 = nodes[q + sy] + (nodes[q + sy + sx] - nodes[q + sy]) * tx;
+    const x01 = nodes[q + sz] + (nodes[q + sz + sx] - nodes[q + sz]) * tx;
+    const x11 = nodes[q + sz + sy] + (nodes[q + sz + sy + sx] - nodes[q + sz + sy]) * tx;
     const y0 = x00 + (x10 - x00) * ty;
     const y1 = x01 + (x11 - x01) * ty;
     io[at + c] = y0 + (y1 - y0) * tz;
     if (c === 0) {
       io[at] += away;
-      if (io[at] >= reach) {
-        io[at + 1] = io[at + 2] = io[at + 3] = 0;
-        return;
-      }
+      // (The gradient's floats stay 0 from above.)
+      if (io[at] >= reach) return;
     }
   }
 }

@@ -18,6 +18,8 @@ export interface MuscleEvaluator {
   evaluate(world: ArrayLike<number>, out: MuscleFrame, options?: EvaluateOptions): MuscleFrame;
   /** The tendons' paths of the last evaluation (refilled by every evaluate()). */
   readonly paths: MusclePaths | null;
+  /** The bone contact's [samples taken, samples skipped] since creation (null without bones). */
+  readonly contactCounts: Float64Array | null;
 }
 
 export function createMuscleFrame(system: MuscleSystem): MuscleFrame {
@@ -76,6 +78,7 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
     get paths() {
       return last;
     },
+    contactCounts: shapes.contactCounts,
     evaluate(world, out, options) {
       checkInput(system, world);
       tendons.evaluate(world, frame);

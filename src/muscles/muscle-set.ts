@@ -101,8 +101,13 @@ export const PARAM = {
    * widest at their last sites, see coneEnds), 0 when it is the start; 0 for every other model.
    */
   broadAtEnd: 10,
+  /**
+   * The longest actuator length MuJoCo found over the joints' ranges (lengthrange1): where the belly is
+   * longest and thinnest, the reference its cross-section's shape on a bone is taken at (bone-contact.ts).
+   */
+  longestLength: 11,
 } as const;
-export const PARAM_STRIDE = 11;
+export const PARAM_STRIDE = 12;
 
 export interface MuscleSet {
   muscles: MuscleInfo[];
@@ -325,6 +330,7 @@ export function createMuscleSet(model: FanModel): MuscleSet {
     params[o + PARAM.tendonRadius] = c.tendonRadius;
     params[o + PARAM.restLength] = c.fibreLength + c.tendonLength;
     params[o + PARAM.freeTendonLength] = c.freeTendonLength;
+    params[o + PARAM.longestLength] = m.lengthrange[1];
     params[o + PARAM.model] = SHAPE_MODEL[muscles[i].model];
     params[o + PARAM.prev] = -1;
     params[o + PARAM.next] = -1;
