@@ -21,18 +21,22 @@
 //   normalised to the optimal sarcomere length 2.7 um): Ward SR, Eng CM, Smallwood LH, Lieber RL
 //   (2009) "Are current measurements of lower extremity muscle architecture accurate?", Clin Orthop
 //   Relat Res 467:1074-1082, its architecture table (transcribed from public code that reproduces it,
-//   not read in the paper). MyoSuite splits it into glmax1..3; the whole muscle's share is each part's. glmax3 has no
-//   rigid tendon in the model (its fibres are its whole path, muscle-set.ts), so the share changes
-//   nothing there.
-//   Extensor carpi radialis longus: muscle length 9.37 cm, fibre length 7.63 cm (n = 5): Lieber RL,
-//   Fazeli BM, Botte MJ (1990) "Architecture of selected wrist flexor and extensor muscles", J Hand
-//   Surg Am 15:244-250, table 1. Abductor pollicis longus: 16.04 cm, 5.81 cm (n = 9): Jacobson MD,
+//   not read in the paper). MyoSuite splits it into glmax1..3; the whole muscle's share is each
+//   part's. glmax3 has no rigid tendon in the model (its fibres are its whole path, muscle-set.ts),
+//   so the share changes nothing there.
+//   Abductor pollicis longus: muscle length 16.04 cm, fibre length 5.81 cm (n = 9): Jacobson MD,
 //   Raab R, Fazeli BM, Abrams RA, Botte MJ, Lieber RL (1992) "Architectural design of the human
-//   intrinsic hand muscles", J Hand Surg Am 17:804-809, table 1. Both lengths normalised to a
-//   sarcomere length of 2.2 um, so the optimal fibre length (2.7 um) is fibre length * 2.7 / 2.2; both
-//   transcribed from public code that reproduces the tables, not read in the papers.
+//   intrinsic hand muscles", J Hand Surg Am 17:804-809, table 1. Its fibre length is normalised to a
+//   sarcomere length of 2.2 um, so the optimal fibre length (2.7 um) is fibre length * 2.7 / 2.2;
+//   transcribed from public code that reproduces the table, not read in the paper.
+// Not used, because the transcription cannot be trusted: Lieber RL, Fazeli BM, Botte MJ (1990)
+// "Architecture of selected wrist flexor and extensor muscles", J Hand Surg Am 15:244-250, as
+// transcribed, gives the extensor carpi radialis longus a muscle length of 9.37 cm for fibres of
+// 7.63 cm. 9.37 is 7.63 * 2.7 / 2.2 (9.36), the same fibres at the optimal sarcomere length, so it is
+// most likely the optimal fibre length read as the muscle's; a 9.4 cm belly is also far shorter
+// than the muscle's fleshy part in any anatomy text.
 // Read but not used, because the model's L0 is not the measured fibres' (L0 / optimal fibre length):
-// Lieber 1990 ECRB 1.79, ECU 1.48, FCR 1.89, FCU 2.57; Lieber et al. 1992 (J Hand Surg Am 17:787,
+// Lieber 1990 (above) ECRB 1.79, ECU 1.48, FCR 1.89, FCU 2.57; Lieber et al. 1992 (J Hand Surg Am 17:787,
 // same source) PL 2.65, FDS2-5 2.5-4.5, FDP2-5 2.5-2.9, EDC2-5 2.3-3.4, EDM 2.00, EIP 2.56, EPL 4.59,
 // FPL 3.42; Jacobson 1992 EPB 2.62. A share applied to fibres 2-4 times the measured ones would make
 // their bellies span the whole path, tendons through the carpal tunnel included.
@@ -61,7 +65,6 @@ const MEASURED: ReadonlyArray<
 > = [
   ['biceps brachii, long head', ['BIClong'], 1 - 0.34, 0.128],
   ['gluteus maximus', ['glmax1', 'glmax2', 'glmax3'], 15.69 / 26.95, optimal(15.69, OPTIMAL_SARCOMERE_UM)],
-  ['extensor carpi radialis longus', ['ECRL'], 7.63 / 9.37, optimal(7.63, LIEBER_SARCOMERE_UM)],
   ['abductor pollicis longus', ['APL'], 5.81 / 16.04, optimal(5.81, LIEBER_SARCOMERE_UM)],
 ];
 

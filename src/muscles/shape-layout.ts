@@ -43,8 +43,14 @@ export const METRIC = {
   clamped: 4,
   /** Largest cross-section radius sqrt(a b) of the belly. */
   radius: 5,
+  /**
+   * Height of the belly's outer surface above its path: the largest b + s over its rings, s how far
+   * the ring's centre moved out off its bones (bone-contact.ts; 0 off them). What the skin follows
+   * (src/skin/bulge.ts).
+   */
+  outer: 6,
 } as const;
-export const METRIC_STRIDE = 6;
+export const METRIC_STRIDE = 7;
 
 /** One evaluation's outputs. Allocate with createShapeFrame(), reuse every frame. */
 export interface ShapeFrame {

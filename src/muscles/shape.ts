@@ -19,21 +19,25 @@
 //   cross-section radius is rho(u) = rT + x * g(u) over the tendon cord's radius rT, with the paper's
 //   profile g: the fusiform (and multi-belly) ellipsoid g = 2 sqrt(u (1 - u)) (its semi-axis
 //   b sqrt(1 - (2u - 1)^2)), the multi-attachment cone g = 1 - u broad at the path's start, g = u
-//   broad at its end. The scale x makes the belly's volume
-//   equal V every frame: with ring semi-axes a = q rho, b = rho and centre-to-centre distances h, the
-//   tube between two rings holds h * P * [(q_i rho_i^2 + q_j rho_j^2) / 3 + (q_i + q_j) rho_i rho_j / 6]
-//   (P = RING_POLYGON_AREA; exact for the drawn polygons between parallel rings, the frustum when
-//   q_i = q_j), a quadratic in x, solved in closed form; then the drawn belly's exact volume where the
-//   rings are not parallel (bends, turning fans) scales the cross-sections to V. Straight and with rT = 0 this is the paper's
-//   formula: b' = sqrt(3V / (4 pi r c')) with c' = l / 2 for the ellipsoid, r = sqrt(3V / (l pi)) for
-//   the cone; it shortens and swells, lengthens and thins, at constant volume.
+//   broad at its end. The scale x makes the belly's volume equal V every frame: with round rings
+//   (a = b = rho) and centre-to-centre distances h, the tube between two rings holds the frustum
+//   h * P * (rho_i^2 + rho_i rho_j + rho_j^2) / 3 (P = RING_POLYGON_AREA; exact for the drawn polygons
+//   between parallel rings), so V / P = sum of h [rT^2 + rT x (g_i + g_j) + x^2 (g_i^2 + g_i g_j +
+//   g_j^2) / 3], a quadratic in x, solved in closed form; then the drawn belly's exact volume where the rings are not parallel
+//   (bends, turning fans) scales the cross-sections to V. Straight and with rT = 0 this is the
+//   paper's formula: b' = sqrt(3V / (4 pi r c')) with c' = l / 2 for the ellipsoid,
+//   r = sqrt(3V / (l pi)) for the cone; it shortens and swells, lengthens and thins, at constant
+//   volume.
 // - Multi-belly / multi-attachment parts (deltoid, pectoralis major, ...): the paper, section 3.4,
 //   orients each part from its neighbours' attachment points; on a curve, at every belly ring, the
-//   cross-section's wide axis u points from the previous part's ring to the next part's (or from/to
-//   this part's at the ends of the fan; a part whose path runs the other way, MyoSuite's DELT3, faces
-//   with its ring RINGS-1-k: PARAM.fanFlip). The parts then lie edge to edge like one sheet, their
+//   cross-section's wide axis u points from the nearest point of the previous part's belly centre
+//   line to the nearest point of the next part's (or from/to this ring at the ends of the fan): across
+//   the sheet, also where the parts are staggered along the fibres (the deltoid's, crossing round
+//   the humeral head, where ring k of DELT1 lies beside ring 12 of DELT2). The search for the nearest
+//   point starts at the facing ring (k, or RINGS-1-k for a part whose path runs the other way,
+//   MyoSuite's DELT3: PARAM.fanFlip). The parts then lie edge to edge like one sheet, their
 //   widths from the geometry (fanLayout, per ring of the fan):
-//   * each part's round solve (q = 1) gives its cross-section area A = P rho^2 at every ring;
+//   * each part's round solve (a = b) gives its cross-section area A = P rho^2 at every ring;
 //   * D = the distance across the sheet between neighbours (from a ring to the other part's belly
 //     centre line, both ways, averaged); each part's cell reaches half-way to each neighbour (an end
 //     part as far out as in), and the part is as wide as its cell: a = (l + r) / 2, centred in it;
@@ -47,12 +51,24 @@
 //   * the centre moves along u to its place, by a shift tapering to 0 at the belly's ends (the
 //     ellipsoid's profile), where every part leaves for its own attachment; then the tangents and u
 //     are taken again and the volume corrected as for any belly (correctVolume).
-//   Single muscles are round (q = 1); their u is carried along the path by projection (no twist).
+//   Single muscles are round (a = b); their u is carried along the path by projection (no twist).
 // - Single muscles on their bones (bone-contact.ts, given the bones' distance fields): where a round
 //   cross-section would reach into a bone its area is kept and it is flattened against the bone,
 //   wide axis along the surface, inner edge on it (a / b up to its MAX_FLATNESS); the tangents and u
-//   are taken again and the volume corrected as for any belly (onBones).
-import { type BoneContact, CONTACT_SLOTS, layOnBones } from './bone-contact.ts';
+//   are taken again and the volume corrected as for any belly (onBones). The contact takes the
+//   paper's radii before the volume correction, so a single muscle is corrected once, laid or not
+//   (the correction's factor, near 1, moves a laid ring's inner edge by that share of its thickness).
+//   How high its outer surface stands off the path, b plus the centre's outward shift, is METRIC.outer
+//   (outerHeight), what the skin over it follows (src/skin/bulge.ts).
+import {
+  type BoneContact,
+  CONTACT_SHIFT,
+  CONTACT_SLOTS,
+  contactFrame,
+  type ContactMemo,
+  createContactMemo,
+  layOnBones,
+} from './bone-contact.ts';
 import { type MuscleSet, PARAM, PARAM_STRIDE, SHAPE_MODEL } from './muscle-set.ts';
 import {
   BELLY_FIRST,
@@ -77,9 +93,11 @@ const ringTangent_ = ringTangent;
 const measureBelly_ = measureBelly;
 const bellyVolumeSlot_ = bellyVolumeSlot;
 const layOnBones_ = layOnBones;
+const contactFrame_ = contactFrame;
 const BELLY_FIRST_ = BELLY_FIRST;
 const BELLY_LAST_ = BELLY_LAST;
 const BELLY_RINGS_ = BELLY_RINGS;
+const CONTACT_SHIFT_ = CONTACT_SHIFT;
 const METRIC_STRIDE_ = METRIC_STRIDE;
 const MUSCLE_STRIDE_ = MUSCLE_STRIDE;
 const RINGS_ = RINGS;
@@ -98,6 +116,7 @@ const R_UZ = RING.uz;
 const M_CLAMPED = METRIC.clamped;
 const M_FIBRELENGTH = METRIC.fibreLength;
 const M_LENGTH = METRIC.length;
+const M_OUTER = METRIC.outer;
 const M_RADIUS = METRIC.radius;
 const M_STRAIN = METRIC.strain;
 const M_VOLUME = METRIC.volume;
@@ -105,6 +124,7 @@ const P_FIBRELENGTH = PARAM.fibreLength;
 const P_BROADATEND = PARAM.broadAtEnd;
 const P_FANFLIP = PARAM.fanFlip;
 const P_FREETENDONLENGTH = PARAM.freeTendonLength;
+const P_LONGESTLENGTH = PARAM.longestLength;
 const P_MODEL = PARAM.model;
 const P_NEXT = PARAM.next;
 const P_PREV = PARAM.prev;
@@ -139,6 +159,8 @@ export interface ShapeEvaluator {
    * on (ShapeEvaluatorOptions.bones; without either, every belly is the paper's round one).
    */
   evaluate(paths: MusclePaths, out: ShapeFrame, options?: ShapeOptions, world?: ArrayLike<number>): ShapeFrame;
+  /** The bone contact's [samples taken, samples skipped] since creation (ContactMemo; null without bones). */
+  readonly contactCounts: Float64Array | null;
 }
 
 const FUSIFORM = SHAPE_MODEL.fusiform;
@@ -159,6 +181,23 @@ function profileTable(): Float64Array {
   return g;
 }
 
+/**
+ * Per profile row and belly band i (ring i to i + 1; row * RINGS + i, 2 floats): g_i + g_j and
+ * (g_i^2 + g_i g_j + g_j^2) / 3, the band's factors of rT x and x^2 in the frustum (the header's; solveProfile).
+ */
+function profileBands(g: Float64Array): Float64Array {
+  const bands = new Float64Array(4 * RINGS_ * 2);
+  for (let row = 0; row < 4; row++) {
+    for (let i = BELLY_FIRST_; i < BELLY_LAST_; i++) {
+      const gi = g[row * RINGS_ + i];
+      const gj = g[row * RINGS_ + i + 1];
+      bands[2 * (row * RINGS_ + i)] = gi + gj;
+      bands[2 * (row * RINGS_ + i) + 1] = (gi * gi + gi * gj + gj * gj) / 3;
+    }
+  }
+  return bands;
+}
+
 /** Per-muscle world constants: the model's, scaled by the subject's size k per muscle. */
 interface Scaled {
   fibre: Float64Array;
@@ -167,6 +206,7 @@ interface Scaled {
   volume: Float64Array;
   tendonRadius: Float64Array;
   rest: Float64Array;
+  longest: Float64Array;
 }
 
 function scaleConstants(set: MuscleSet, scale: ArrayLike<number> | undefined): Scaled {
@@ -178,6 +218,7 @@ function scaleConstants(set: MuscleSet, scale: ArrayLike<number> | undefined): S
     volume: new Float64Array(n),
     tendonRadius: new Float64Array(n),
     rest: new Float64Array(n),
+    longest: new Float64Array(n),
   };
   for (let m = 0; m < n; m++) {
     const k = scale ? scale[m] : 1;
@@ -188,6 +229,7 @@ function scaleConstants(set: MuscleSet, scale: ArrayLike<number> | undefined): S
     out.volume[m] = set.params[p + P_VOLUME] * k * k * k;
     out.tendonRadius[m] = set.params[p + P_TENDONRADIUS] * k;
     out.rest[m] = set.params[p + P_RESTLENGTH] * k;
+    out.longest[m] = set.params[p + P_LONGESTLENGTH] * k;
   }
   return out;
 }
@@ -209,6 +251,8 @@ interface ShapeWork {
   readonly c: Scaled;
   /** g(u) per profile row and ring (profileTable). */
   readonly profile: Float64Array;
+  /** The profile's band factors (profileBands). */
+  readonly bands: Float64Array;
   readonly model: Int8Array;
   /** Per muscle: its row of profile (its model code, CONE_FROM_END for a cone broad at its path's end). */
   readonly profileRow: Int8Array;
@@ -220,8 +264,11 @@ interface ShapeWork {
   readonly next: Int32Array;
   /** Arc position of each ring on the path. */
   readonly ringS: Float64Array;
-  /** Unit tangent of each ring, x y z. */
-  readonly t: Float64Array;
+  /**
+   * Per muscle, the unit tangent of each of its rings, x y z (views of one buffer, RINGS * 3 floats
+   * each): every muscle's are taken before any muscle's shape (allAxes), two muscles at a time.
+   */
+  readonly t: Float64Array[];
   /** Fans: the first part of every fan (prev -1, next >= 0). */
   readonly fanHeads: Int32Array;
   /** Fans, per muscle: 1 when its path runs the other way from its fan's first part (PARAM.fanFlip). */
@@ -237,32 +284,55 @@ interface ShapeWork {
   readonly fanS: Float64Array;
   readonly fanAnchor: Float64Array;
   readonly fanLaid: Float64Array;
-  /** toBelly's result, the distance (a slot, not a return value: see the helpers' note). */
+  /**
+   * Fans, per muscle and ring (m * RINGS + k): the distance from ring k to the next and to the previous
+   * part's belly (fanAxis' toBelly, kept for fanSpacing: the centres do not move in between).
+   */
+  readonly toNext: Float64Array;
+  readonly toPrev: Float64Array;
+  /**
+   * Fans, per muscle and belly segment (m * RINGS + k, SEGMENT_STRIDE floats): the segment from ring k
+   * to ring k + 1 of the centres on the path, start x y z, direction x y z and 1 / its squared length
+   * (0 for none), for toBelly (bellySegments).
+   */
+  readonly segments: Float64Array;
+  /** toBelly's result, the distance and the nearest point x y z (slots, not a return value: see the helpers' note). */
   readonly near: Float64Array;
-  /** Flatness a / b of each ring. */
-  readonly q: Float64Array;
   /** spacing[i]: distance from belly ring i to ring i + 1. */
   readonly spacing: Float64Array;
-  /** The vector perpendicular() projects (x, y, z). */
-  readonly r: Float64Array;
-  /** The last perpendicular computed (perpendicular, anyPerpendicular): x, y, z and, in v[3], its length before normalising. */
-  readonly v: Float64Array;
+  /**
+   * A fan part's direction across the sheet (fanAxis: x, y, z), the one setAxis projects: single
+   * precision, as the rings' own axes are, so that setAxis reads one kind of array.
+   */
+  readonly r: Float32Array;
   /** solveProfile's result, x (a slot, not a return value: a float returned from a call that is not inlined is boxed). */
   readonly x: Float64Array;
   /** Segment lengths of the current path (segment i from point i to i + 1); grows with the longest path seen. */
   segs: Float64Array;
+  /** Single muscles, per muscle and belly ring (m * BELLY_RINGS + k): its radius at the reference length (referenceRadii). */
+  readonly refRadius: Float64Array;
   /** layOnBones' slots. */
   readonly contactSlots: Float64Array;
+  /** layOnBones' memory of its last samples (null without bones). */
+  readonly contactMemo: ContactMemo | null;
 }
 
-function createShapeWork(set: MuscleSet, scale: ArrayLike<number> | undefined): ShapeWork {
+/** n views of one buffer, RINGS * 3 floats each (ShapeWork.t). */
+function perMuscleTangents(n: number): Float64Array[] {
+  const all = new Float64Array(n * RINGS_ * 3);
+  return Array.from({ length: n }, (_, m) => all.subarray(m * RINGS_ * 3, (m + 1) * RINGS_ * 3));
+}
+
+function createShapeWork(set: MuscleSet, scale: ArrayLike<number> | undefined, bones?: BoneContact): ShapeWork {
   const n = set.muscles.length;
   const params = set.params;
   const param = (m: number, field: number): number => params[m * PARAM_STRIDE_ + field];
+  const profile = profileTable();
   return {
     n,
     c: scaleConstants(set, scale),
-    profile: profileTable(),
+    profile,
+    bands: profileBands(profile),
     model: Int8Array.from(set.muscles, (_, m) => param(m, P_MODEL)),
     profileRow: Int8Array.from(set.muscles, (_, m) =>
       param(m, P_MODEL) === CONE && param(m, P_BROADATEND) === 1 ? CONE_FROM_END : param(m, P_MODEL),
@@ -272,33 +342,38 @@ function createShapeWork(set: MuscleSet, scale: ArrayLike<number> | undefined): 
     prev: Int32Array.from(set.muscles, (_, m) => param(m, P_PREV)),
     next: Int32Array.from(set.muscles, (_, m) => param(m, P_NEXT)),
     ringS: new Float64Array(RINGS_),
-    t: new Float64Array(RINGS_ * 3),
+    t: perMuscleTangents(n),
     fanHeads: Int32Array.from(
       set.muscles.flatMap((_, m) => (param(m, P_PREV) < 0 && param(m, P_NEXT) >= 0 ? [m] : [])),
     ),
     fanFlip: Int8Array.from(set.muscles, (_, m) => param(m, P_FANFLIP)),
     fanWidth: new Float64Array(n * RINGS_),
     fanShift: new Float64Array(n * RINGS_),
+    toNext: new Float64Array(n * RINGS_),
+    segments: new Float64Array(n * RINGS_ * SEGMENT_STRIDE),
+    toPrev: new Float64Array(n * RINGS_),
     roundX: new Float64Array(n),
     fanGap: new Float64Array(n),
     fanS: new Float64Array(n),
     fanAnchor: new Float64Array(n),
     fanLaid: new Float64Array(n),
-    near: new Float64Array(1),
-    q: new Float64Array(RINGS_),
+    near: new Float64Array(4),
     spacing: new Float64Array(RINGS_),
-    r: new Float64Array(3),
-    v: new Float64Array(4),
+    r: new Float32Array(3),
     x: new Float64Array(1),
     segs: new Float64Array(64),
+    refRadius: new Float64Array(n * BELLY_RINGS_),
     contactSlots: new Float64Array(CONTACT_SLOTS),
+    contactMemo: bones ? createContactMemo(bones) : null,
   };
 }
 
 export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOptions = {}): ShapeEvaluator {
-  const w = createShapeWork(set, options.scale);
-  const n = w.n;
   const bones = options.bones;
+  const w = createShapeWork(set, options.scale, bones);
+  referenceRadii(w);
+  const n = w.n;
+  const memo = w.contactMemo;
   function evaluate(
     paths: MusclePaths,
     out: ShapeFrame,
@@ -306,20 +381,27 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
     world?: ArrayLike<number>,
   ): ShapeFrame {
     for (let m = 0; m < n; m++) centres(w, paths, m, out);
+    for (let m = 0; m < n; m++) if (w.model[m] !== FUSIFORM) bellySegments(w.segments, out.rings, m);
+    const contact = bones && world && memo ? bones : null;
+    if (contact && world && memo) contactFrame_(contact, memo, world);
+    allAxes(w, out.rings);
     for (let m = 0; m < n; m++) {
-      tangents(w.t, out.rings, m);
-      axes(w, out.rings, m);
       if (w.model[m] !== FUSIFORM) {
         roundSolve(w, out.rings, m);
         continue;
       }
       radii(w, out, m);
-      correctVolume(w, out.rings, m);
-      if (bones && world && w.model[m] === FUSIFORM) onBones(w, bones, world, out, m);
+      if (contact && world && memo) onBones(w, contact, memo, world, out, m);
+      else correctVolume(w, out.rings, m);
+      outerHeight(w, out, m, contact !== null);
     }
     const heads = w.fanHeads;
-    for (let i = 0; i < heads.length; i++) fanLayout(w, out.rings, heads[i]);
-    for (let m = 0; m < n; m++) if (w.model[m] !== FUSIFORM) fanShape(w, out, m);
+    for (let i = 0; i < heads.length; i++) fanLayout(w, heads[i]);
+    for (let m = 0; m < n; m++) {
+      if (w.model[m] === FUSIFORM) continue;
+      fanShape(w, out, m);
+      outerHeight(w, out, m, false);
+    }
     const measure = evaluateOptions?.measureVolume === true;
     for (let m = 0; m < n; m++) {
       if (measure) measureBelly_(out.rings, m, w.mirrored[m]);
@@ -327,7 +409,7 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
     }
     return out;
   }
-  return { set, evaluate };
+  return { set, evaluate, contactCounts: memo ? memo.counts : null };
 }
 
 /** Arc positions of muscle m's rings into ringS, on a polyline of length Lp; returns 1 when the belly was clamped. */
@@ -396,96 +478,176 @@ function centres(w: ShapeWork, paths: MusclePaths, m: number, out: ShapeFrame): 
   out.metrics[mo + M_CLAMPED] = clamped;
 }
 
-/** Tangents of muscle m's rings into t (a ring without any: the previous one's, else +z). */
+/** Tangents of muscle m's rings into t (tangentAt). */
 function tangents(t: Float64Array, rings: Float32Array, m: number): void {
-  for (let k = 0; k < RINGS_; k++) {
-    if (ringTangent_(rings, m, k, t, 3 * k)) continue;
-    t[3 * k] = k > 0 ? t[3 * k - 3] : 0;
-    t[3 * k + 1] = k > 0 ? t[3 * k - 2] : 0;
-    t[3 * k + 2] = k > 0 ? t[3 * k - 1] : 1;
-  }
+  for (let k = 0; k < RINGS_; k++) tangentAt(t, rings, m, k);
+}
+
+/** Tangent of muscle m's ring k into t (ringTangent's; a ring without any: the previous ring's, else +z). */
+function tangentAt(t: Float64Array, rings: Float32Array, m: number, k: number): void {
+  if (ringTangent_(rings, m, k, t, 3 * k)) return;
+  t[3 * k] = k > 0 ? t[3 * k - 3] : 0;
+  t[3 * k + 1] = k > 0 ? t[3 * k - 2] : 0;
+  t[3 * k + 2] = k > 0 ? t[3 * k - 1] : 1;
 }
 
 // The helpers below take and give floats through the work buffers, never as arguments or return
 // values: a float passed to or returned from a call V8 does not inline is boxed on the heap, and on
 // this path that was garbage every frame (about 240 scavenges over 20,000 frames of all muscles).
 
-/** v := r - (r . t_k) t_k normalised, with its length before normalising in v[3] (v unchanged when 0). */
-function perpendicular(t: Float64Array, k: number, r: Float64Array, v: Float64Array): void {
+/**
+ * Wide axis u of the ring at offset o: the direction d = src[at..at+2] less its part along t_k,
+ * d - (d . t_k) t_k, normalised, when that is longer than `min`; returns whether it was (the ring's u
+ * untouched otherwise). The one projection of a direction onto the plane across the path: a fan
+ * part's axis (d from w.r), an axis carried from ring to ring (d the ring's u), any axis (d a world
+ * axis).
+ */
+function setAxis(
+  t: Float64Array,
+  k: number,
+  src: Float32Array,
+  at: number,
+  min: number,
+  rings: Float32Array,
+  o: number,
+): boolean {
   const tx = t[3 * k];
   const ty = t[3 * k + 1];
   const tz = t[3 * k + 2];
-  const d = r[0] * tx + r[1] * ty + r[2] * tz;
-  const x = r[0] - d * tx;
-  const y = r[1] - d * ty;
-  const z = r[2] - d * tz;
-  const l = Math.sqrt(x * x + y * y + z * z);
-  if (l > 0) {
-    v[0] = x / l;
-    v[1] = y / l;
-    v[2] = z / l;
-  }
-  v[3] = l;
+  const x = src[at];
+  const y = src[at + 1];
+  const z = src[at + 2];
+  const d = x * tx + y * ty + z * tz;
+  const px = x - d * tx;
+  const py = y - d * ty;
+  const pz = z - d * tz;
+  const l = Math.sqrt(px * px + py * py + pz * pz);
+  if (!(l > min)) return false;
+  const s = 1 / l;
+  rings[o + R_UX] = px * s;
+  rings[o + R_UY] = py * s;
+  rings[o + R_UZ] = pz * s;
+  return true;
 }
 
-/** Any unit vector perpendicular to t_k into v (from the world axis least along it). */
-function anyPerpendicular(t: Float64Array, k: number, r: Float64Array, v: Float64Array): void {
+/** The wide axis of the ring at offset `from` made perpendicular to t_k into the ring at `to` (setAxis). */
+function projectAxis(t: Float64Array, k: number, rings: Float32Array, from: number, to: number): boolean {
+  return setAxis(t, k, rings, from + R_UX, 1e-6, rings, to);
+}
+
+/** The world axes x, y, z (anyAxis). */
+const WORLD_AXES = Float32Array.of(1, 0, 0, 0, 1, 0, 0, 0, 1);
+
+/** Any axis perpendicular to t_k for the ring at offset o: from the world axis least along t_k. */
+function anyAxis(t: Float64Array, rings: Float32Array, k: number, o: number): void {
   const ax = Math.abs(t[3 * k]);
   const ay = Math.abs(t[3 * k + 1]);
   const az = Math.abs(t[3 * k + 2]);
   const axis = ax <= ay && ax <= az ? 0 : ay <= az ? 1 : 2;
-  r[0] = axis === 0 ? 1 : 0;
-  r[1] = axis === 1 ? 1 : 0;
-  r[2] = axis === 2 ? 1 : 0;
-  perpendicular(t, k, r, v);
+  setAxis(t, k, WORLD_AXES, 3 * axis, 0, rings, o);
 }
 
-/** Wide axis u of ring k of a fan part into w.v, from the previous part's ring to the next's (w.v[3] = 0: none). */
-function fanAxis(w: ShapeWork, rings: Float32Array, m: number, k: number): void {
+/**
+ * Wide axis u of ring k of a fan part (setAxis; false, none, where the neighbours give no direction
+ * across the path): across the sheet, from the nearest point of the previous part's belly centre
+ * line to the next's (toBelly; this part's own ring at the fan's ends). Not the neighbours' ring k:
+ * parts staggered along the fibres or crossing round a bone (the deltoid round the humeral head)
+ * have their ring k far along from this one.
+ */
+function fanAxis(w: ShapeWork, rings: Float32Array, m: number, k: number): boolean {
   const p = w.prev[m];
   const nx = w.next[m];
   const flip = w.fanFlip;
-  const a =
-    p >= 0
-      ? p * MUSCLE_STRIDE_ + (flip[p] === flip[m] ? k : RINGS_ - 1 - k) * RING_STRIDE_
-      : m * MUSCLE_STRIDE_ + k * RING_STRIDE_;
-  const b =
-    nx >= 0
-      ? nx * MUSCLE_STRIDE_ + (flip[nx] === flip[m] ? k : RINGS_ - 1 - k) * RING_STRIDE_
-      : m * MUSCLE_STRIDE_ + k * RING_STRIDE_;
-  w.v[3] = 0;
-  if (a === b) return;
   const r = w.r;
-  r[0] = rings[b] - rings[a];
-  r[1] = rings[b + 1] - rings[a + 1];
-  r[2] = rings[b + 2] - rings[a + 2];
-  perpendicular(w.t, k, r, w.v);
+  const near = w.near;
+  const o = m * MUSCLE_STRIDE_ + k * RING_STRIDE_;
+  if (p < 0 && nx < 0) return false;
+  if (nx >= 0) {
+    toBelly(w, rings, m, k, nx, flip[nx] === flip[m] ? k : RINGS_ - 1 - k);
+    w.toNext[m * RINGS_ + k] = near[0];
+    r[0] = near[1];
+    r[1] = near[2];
+    r[2] = near[3];
+  } else {
+    r[0] = rings[o];
+    r[1] = rings[o + 1];
+    r[2] = rings[o + 2];
+  }
+  if (p >= 0) {
+    toBelly(w, rings, m, k, p, flip[p] === flip[m] ? k : RINGS_ - 1 - k);
+    w.toPrev[m * RINGS_ + k] = near[0];
+    r[0] -= near[1];
+    r[1] -= near[2];
+    r[2] -= near[3];
+  } else {
+    r[0] -= rings[o];
+    r[1] -= rings[o + 1];
+    r[2] -= rings[o + 2];
+  }
+  return setAxis(w.t[m], k, r, 0, 1e-7, rings, o);
 }
 
-/** Wide axes of every ring of muscle m into the rings: a fan part's from its neighbours, else carried along. */
-function axes(w: ShapeWork, rings: Float32Array, m: number): void {
-  const { t, r, v } = w;
-  const round = w.model[m] === FUSIFORM;
+/**
+ * Wide axes of muscle m's rings made perpendicular to the tangents in w.t again (after the centres
+ * moved); where u is along the tangent, `any`: any perpendicular (anyAxis), else u is kept.
+ */
+function reproject(w: ShapeWork, rings: Float32Array, m: number, any: boolean): void {
+  const t = w.t[m];
   const base = m * MUSCLE_STRIDE_;
   for (let k = 0; k < RINGS_; k++) {
-    v[3] = 0;
-    if (!round && k >= BELLY_FIRST_ && k <= BELLY_LAST_) fanAxis(w, rings, m, k);
-    if (!(v[3] > 1e-7)) {
-      // Carried from the previous ring by projection (no twist).
-      if (k > 0) {
-        const p = base + (k - 1) * RING_STRIDE_;
-        r[0] = rings[p + R_UX];
-        r[1] = rings[p + R_UY];
-        r[2] = rings[p + R_UZ];
-        perpendicular(t, k, r, v);
-      }
-      if (k === 0 || v[3] < 1e-6) anyPerpendicular(t, k, r, v);
-    }
     const o = base + k * RING_STRIDE_;
-    rings[o + R_UX] = v[0];
-    rings[o + R_UY] = v[1];
-    rings[o + R_UZ] = v[2];
+    if (!projectAxis(t, k, rings, o, o) && any) anyAxis(t, rings, k, o);
   }
+}
+
+/**
+ * Tangents (into w.t) and wide axes of every ring of every muscle: a fan part's axes from its
+ * neighbours (fanAxes), a single muscle's carried along (carriedAxes), two single muscles at a time.
+ */
+function allAxes(w: ShapeWork, rings: Float32Array): void {
+  let waiting = -1;
+  for (let m = 0; m < w.n; m++) {
+    tangents(w.t[m], rings, m);
+    if (w.model[m] !== FUSIFORM) fanAxes(w, rings, m);
+    else if (waiting < 0) waiting = m;
+    else {
+      carriedAxes(w, rings, waiting, m);
+      waiting = -1;
+    }
+  }
+  if (waiting >= 0) carriedAxes(w, rings, waiting, waiting);
+}
+
+/** Wide axes of fan part m: across the sheet on its belly (fanAxis), else carried from the previous ring. */
+function fanAxes(w: ShapeWork, rings: Float32Array, m: number): void {
+  const t = w.t[m];
+  const base = m * MUSCLE_STRIDE_;
+  for (let k = 0; k < RINGS_; k++) {
+    const o = base + k * RING_STRIDE_;
+    if (k >= BELLY_FIRST_ && k <= BELLY_LAST_ && fanAxis(w, rings, m, k)) continue;
+    carryAxis(t, rings, k, o);
+  }
+}
+
+/**
+ * Wide axes of single muscles a and b carried from ring to ring by projection (no twist), both in one
+ * loop: each ring's axis waits on the previous ring's (a root and a division), so two independent
+ * chains side by side take little longer than one. (a = b: one muscle, done twice, the same floats.)
+ */
+function carriedAxes(w: ShapeWork, rings: Float32Array, a: number, b: number): void {
+  const ta = w.t[a];
+  const tb = w.t[b];
+  const baseA = a * MUSCLE_STRIDE_;
+  const baseB = b * MUSCLE_STRIDE_;
+  for (let k = 0; k < RINGS_; k++) {
+    carryAxis(ta, rings, k, baseA + k * RING_STRIDE_);
+    carryAxis(tb, rings, k, baseB + k * RING_STRIDE_);
+  }
+}
+
+/** The axis of ring k (at offset o) carried from ring k - 1 by projection (no twist); ring 0 and a failed projection: anyAxis. */
+function carryAxis(t: Float64Array, rings: Float32Array, k: number, o: number): void {
+  if (k === 0 || !projectAxis(t, k, rings, o - RING_STRIDE_, o)) anyAxis(t, rings, k, o);
 }
 
 /** spacing[i] := distance from belly ring i to ring i + 1 of muscle m (both solves use it). */
@@ -495,33 +657,33 @@ function bellySpacing(spacing: Float64Array, rings: Float32Array, m: number): vo
     spacing[i] = dist(rings, base + i * RING_STRIDE_, base + (i + 1) * RING_STRIDE_);
 }
 
-/** Scale x of the profile that gives the belly volume V, for flatness q (quadratic, closed form), into w.x. */
+/**
+ * Scale x of the profile that gives the round belly the volume V into w.x: c2 x^2 + c1 x + c0 = V / P
+ * (the header's frustum sum; quadratic, closed form).
+ */
 function solveProfile(w: ShapeWork, m: number): void {
-  const { c, profile, q, spacing } = w;
+  const { c, bands, spacing } = w;
   const rT = c.tendonRadius[m];
-  const g0 = w.profileRow[m] * RINGS_;
-  let c0 = 0;
-  let c1 = 0;
+  const g0 = 2 * w.profileRow[m] * RINGS_;
+  let length = 0;
+  let s1 = 0;
   let c2 = 0;
   for (let i = BELLY_FIRST_; i < BELLY_LAST_; i++) {
     const h = spacing[i];
-    const qi = q[i];
-    const qj = q[i + 1];
-    const gi = profile[g0 + i];
-    const gj = profile[g0 + i + 1];
-    c0 += (h * (qi + qj) * rT * rT) / 2;
-    c1 += h * ((2 * rT * (qi * gi + qj * gj)) / 3 + ((qi + qj) * rT * (gi + gj)) / 6);
-    c2 += h * ((qi * gi * gi + qj * gj * gj) / 3 + ((qi + qj) * gi * gj) / 6);
+    length += h;
+    s1 += h * bands[g0 + 2 * i];
+    c2 += h * bands[g0 + 2 * i + 1];
   }
+  const c0 = rT * rT * length;
+  const c1 = rT * s1;
   const target = c.volume[m] / RING_POLYGON_AREA_ - c0;
   w.x[0] = !(target > 0) || !(c2 > 0) ? 0 : (-c1 + Math.sqrt(c1 * c1 + 4 * c2 * target)) / (2 * c2);
 }
 
 /** Radii of a single muscle m: the round solve, a = b. */
 function radii(w: ShapeWork, out: ShapeFrame, m: number): void {
-  const { profile, q } = w;
+  const profile = w.profile;
   const rings = out.rings;
-  q.fill(1);
   bellySpacing(w.spacing, rings, m);
   solveProfile(w, m);
   const x = w.x[0];
@@ -531,12 +693,32 @@ function radii(w: ShapeWork, out: ShapeFrame, m: number): void {
   const base = m * MUSCLE_STRIDE_;
   for (let k = 0; k < RINGS_; k++) {
     const r = rT + x * profile[g0 + k];
-    rings[base + k * RING_STRIDE_ + R_A] = q[k] * r;
+    rings[base + k * RING_STRIDE_ + R_A] = r;
     rings[base + k * RING_STRIDE_ + R_B] = r;
-    peak = Math.max(peak, q[k] === 1 ? r : r * Math.sqrt(q[k]));
+    peak = Math.max(peak, r);
   }
   out.metrics[m * METRIC_STRIDE_ + M_RADIUS] = peak;
   if (x === 0) out.metrics[m * METRIC_STRIDE_ + M_CLAMPED] = 1;
+}
+
+/**
+ * Each single muscle's radii at its reference length, the longest actuator length MuJoCo found
+ * (PARAM.longestLength), into refRadius: the closed form of radii on a straight belly of that length
+ * less the free tendon (kept to BELLY_MIN_SHARE of L0, as ringArcs does), its rings evenly spaced.
+ * There the belly is longest and thinnest; the bone contact takes its cross-section's shape at that
+ * size (bone-contact.ts).
+ */
+function referenceRadii(w: ShapeWork): void {
+  const { c, profile, refRadius, spacing } = w;
+  for (let m = 0; m < w.n; m++) {
+    if (w.model[m] !== FUSIFORM) continue;
+    const belly = Math.max(c.longest[m] - c.freeTendon[m], BELLY_MIN_SHARE * c.fibre[m]);
+    spacing.fill(belly / (BELLY_RINGS_ - 1));
+    solveProfile(w, m);
+    const g0 = w.profileRow[m] * RINGS_;
+    for (let k = 0; k < BELLY_RINGS_; k++)
+      refRadius[m * BELLY_RINGS_ + k] = c.tendonRadius[m] + w.x[0] * profile[g0 + BELLY_FIRST_ + k];
+  }
 }
 
 /**
@@ -546,7 +728,7 @@ function radii(w: ShapeWork, out: ShapeFrame, m: number): void {
  * exactly quadratic in that scale, so the drawn belly holds V to float precision.
  */
 function correctVolume(w: ShapeWork, rings: Float32Array, m: number): void {
-  measureBelly_(rings, m, w.mirrored[m], w.t);
+  measureBelly_(rings, m, w.mirrored[m], w.t[m]);
   const measured = bellyVolumeSlot_[0];
   if (!(measured > 0)) return;
   const f = Math.sqrt(w.c.volume[m] / measured);
@@ -563,42 +745,76 @@ function correctVolume(w: ShapeWork, rings: Float32Array, m: number): void {
 
 /** The round solve of a fan part: its profile scale x into roundX[m] (the areas fanLayout shares out). */
 function roundSolve(w: ShapeWork, rings: Float32Array, m: number): void {
-  w.q.fill(1);
   bellySpacing(w.spacing, rings, m);
   solveProfile(w, m);
   w.roundX[m] = w.x[0];
+}
+
+/** Floats per belly segment of ShapeWork.segments: start x y z, direction x y z, 1 / squared length. */
+const SEGMENT_STRIDE = 7;
+
+/**
+ * The belly segments of fan part m (ShapeWork.segments), once per frame from its centres on the path:
+ * toBelly walks them about 5 times per call, 1400 calls a frame.
+ */
+function bellySegments(segments: Float64Array, rings: Float32Array, m: number): void {
+  for (let k = BELLY_FIRST_; k < BELLY_LAST_; k++) {
+    const a = m * MUSCLE_STRIDE_ + k * RING_STRIDE_;
+    const b = a + RING_STRIDE_;
+    const g = (m * RINGS_ + k) * SEGMENT_STRIDE;
+    const sx = rings[b] - rings[a];
+    const sy = rings[b + 1] - rings[a + 1];
+    const sz = rings[b + 2] - rings[a + 2];
+    const ss = sx * sx + sy * sy + sz * sz;
+    segments[g] = rings[a];
+    segments[g + 1] = rings[a + 1];
+    segments[g + 2] = rings[a + 2];
+    segments[g + 3] = sx;
+    segments[g + 4] = sy;
+    segments[g + 5] = sz;
+    segments[g + 6] = ss > 0 ? 1 / ss : 0;
+  }
 }
 
 /**
  * Distance from ring km of part m to part n's belly into w.near[0]: to the nearest point of the
  * polyline through n's belly ring centres (so parts whose rings are staggered along the sheet are
  * measured across it), searched from n's facing ring kn along the polyline while the distance falls.
+ * The polyline is n's segments of this frame (bellySegments: the centres on the path, before fanShape
+ * moves them).
  */
 function toBelly(w: ShapeWork, rings: Float32Array, m: number, km: number, n: number, kn: number): void {
   const o = m * MUSCLE_STRIDE_ + km * RING_STRIDE_;
   const px = rings[o];
   const py = rings[o + 1];
   const pz = rings[o + 2];
+  const segments = w.segments;
   const start = Math.min(kn, BELLY_LAST_ - 1);
   let best = Infinity;
   for (let dir = -1; dir <= 1; dir += 2) {
     let last = Infinity;
     for (let k = dir < 0 ? start : start + 1; k >= BELLY_FIRST_ && k < BELLY_LAST_; k += dir) {
-      const a = n * MUSCLE_STRIDE_ + k * RING_STRIDE_;
-      const b = a + RING_STRIDE_;
-      const sx = rings[b] - rings[a];
-      const sy = rings[b + 1] - rings[a + 1];
-      const sz = rings[b + 2] - rings[a + 2];
-      const ss = sx * sx + sy * sy + sz * sz;
-      const dot = (px - rings[a]) * sx + (py - rings[a + 1]) * sy + (pz - rings[a + 2]) * sz;
-      const f = ss > 0 ? Math.min(1, Math.max(0, dot / ss)) : 0;
-      const x = rings[a] + f * sx - px;
-      const y = rings[a + 1] + f * sy - py;
-      const z = rings[a + 2] + f * sz - pz;
+      const g = (n * RINGS_ + k) * SEGMENT_STRIDE;
+      const ax = segments[g];
+      const ay = segments[g + 1];
+      const az = segments[g + 2];
+      const sx = segments[g + 3];
+      const sy = segments[g + 4];
+      const sz = segments[g + 5];
+      const dot = (px - ax) * sx + (py - ay) * sy + (pz - az) * sz;
+      const f = Math.min(1, Math.max(0, dot * segments[g + 6]));
+      const x = ax + f * sx - px;
+      const y = ay + f * sy - py;
+      const z = az + f * sz - pz;
       const d2 = x * x + y * y + z * z;
       if (d2 > last) break;
       last = d2;
-      best = Math.min(best, d2);
+      if (d2 < best) {
+        best = d2;
+        w.near[1] = px + x;
+        w.near[2] = py + y;
+        w.near[3] = pz + z;
+      }
     }
   }
   w.near[0] = Math.sqrt(best);
@@ -610,25 +826,26 @@ function fanRing(flip: Int8Array, m: number, k: number): number {
 }
 
 /** Per ring of the fan that starts at part `head`: every part's half-width and shift (fanWidth, fanShift). */
-function fanLayout(w: ShapeWork, rings: Float32Array, head: number): void {
+function fanLayout(w: ShapeWork, head: number): void {
   for (let k = BELLY_FIRST_; k <= BELLY_LAST_; k++) {
-    fanSpacing(w, rings, head, k);
+    fanSpacing(w, head, k);
     fanCells(w, head, k);
     fanLay(w, head, k);
   }
 }
 
-/** fanGap[m]: the distance across the sheet from part m to the next, at ring k of the fan (both ways, averaged). */
-function fanSpacing(w: ShapeWork, rings: Float32Array, head: number, k: number): void {
-  const { next, fanFlip, fanGap, near } = w;
+/**
+ * fanGap[m]: the distance across the sheet from part m to the next, at ring k of the fan (both ways,
+ * averaged; the distances fanAxis measured at the facing rings, toNext and toPrev).
+ */
+function fanSpacing(w: ShapeWork, head: number, k: number): void {
+  const { next, fanFlip, fanGap, toNext, toPrev } = w;
   for (let m = head; m >= 0; m = next[m]) {
     const nx = next[m];
     fanGap[m] = 0;
     if (nx < 0) continue;
-    toBelly(w, rings, m, fanRing(fanFlip, m, k), nx, fanRing(fanFlip, nx, k));
-    fanGap[m] = near[0] / 2;
-    toBelly(w, rings, nx, fanRing(fanFlip, nx, k), m, fanRing(fanFlip, m, k));
-    fanGap[m] += near[0] / 2;
+    fanGap[m] = toNext[m * RINGS_ + fanRing(fanFlip, m, k)] / 2;
+    fanGap[m] += toPrev[nx * RINGS_ + fanRing(fanFlip, nx, k)] / 2;
   }
 }
 
@@ -682,7 +899,8 @@ function fanLay(w: ShapeWork, head: number, k: number): void {
 
 /** A fan part to its laid-out place: centres shifted along u, tangents and u again, a and b, volume. */
 function fanShape(w: ShapeWork, out: ShapeFrame, m: number): void {
-  const { t, r, v, fanWidth, fanShift, profile } = w;
+  const { fanWidth, fanShift, profile } = w;
+  const t = w.t[m];
   const rings = out.rings;
   const base = m * MUSCLE_STRIDE_;
   for (let k = BELLY_FIRST_; k <= BELLY_LAST_; k++) {
@@ -693,21 +911,13 @@ function fanShape(w: ShapeWork, out: ShapeFrame, m: number): void {
     rings[o + R_CZ] += d * rings[o + R_UZ];
   }
   tangents(t, rings, m);
+  reproject(w, rings, m, false);
   const x = w.roundX[m];
   const rT = w.c.tendonRadius[m];
   const g0 = w.profileRow[m] * RINGS_;
   let peak = 0;
   for (let k = 0; k < RINGS_; k++) {
     const o = base + k * RING_STRIDE_;
-    r[0] = rings[o + R_UX];
-    r[1] = rings[o + R_UY];
-    r[2] = rings[o + R_UZ];
-    perpendicular(t, k, r, v);
-    if (v[3] > 1e-6) {
-      rings[o + R_UX] = v[0];
-      rings[o + R_UY] = v[1];
-      rings[o + R_UZ] = v[2];
-    }
     const rho = rT + x * profile[g0 + k];
     const belly = k >= BELLY_FIRST_ && k <= BELLY_LAST_;
     const a = belly ? fanWidth[m * RINGS_ + k] : rho;
@@ -721,33 +931,51 @@ function fanShape(w: ShapeWork, out: ShapeFrame, m: number): void {
 }
 
 /**
- * A single muscle's belly laid on its bones (bone-contact.ts); where any ring moved, the tangents and
- * wide axes follow the moved centres (u kept perpendicular to t) and the volume is corrected again.
+ * A single muscle's belly, the paper's radii, laid on its bones (bone-contact.ts); where any ring
+ * moved, the tangents and wide axes follow the moved centres (u kept perpendicular to t); then its
+ * volume corrected, once (correctVolume scales every ring by one factor, near 1, which leaves a
+ * flattened ring's inner edge that share of its thickness off the bone).
  */
-function onBones(w: ShapeWork, bones: BoneContact, world: ArrayLike<number>, out: ShapeFrame, m: number): void {
+function onBones(
+  w: ShapeWork,
+  bones: BoneContact,
+  memo: ContactMemo,
+  world: ArrayLike<number>,
+  out: ShapeFrame,
+  m: number,
+): void {
   const rings = out.rings;
-  if (!layOnBones_(bones, w.contactSlots, world, rings, w.t, m)) return;
-  tangents(w.t, rings, m);
-  const { t, r, v } = w;
-  const base = m * MUSCLE_STRIDE_;
-  for (let k = 0; k < RINGS_; k++) {
-    const o = base + k * RING_STRIDE_;
-    r[0] = rings[o + R_UX];
-    r[1] = rings[o + R_UY];
-    r[2] = rings[o + R_UZ];
-    perpendicular(t, k, r, v);
-    if (!(v[3] > 1e-6)) anyPerpendicular(t, k, r, v);
-    rings[o + R_UX] = v[0];
-    rings[o + R_UY] = v[1];
-    rings[o + R_UZ] = v[2];
+  const touched = layOnBones_(bones, memo, w.contactSlots, world, rings, w.t[m], m, w.refRadius);
+  if (touched) {
+    tangents(w.t[m], rings, m);
+    reproject(w, rings, m, true);
   }
   correctVolume(w, rings, m);
+  if (!touched) return;
+  const base = m * MUSCLE_STRIDE_;
   let peak = 0;
   for (let k = BELLY_FIRST_; k <= BELLY_LAST_; k++) {
     const o = base + k * RING_STRIDE_;
     peak = Math.max(peak, Math.sqrt(rings[o + R_A] * rings[o + R_B]));
   }
   out.metrics[m * METRIC_STRIDE_ + M_RADIUS] = peak;
+}
+
+/**
+ * METRIC.outer of muscle m, its shape final: the largest b + s over its belly rings, s the outward
+ * shift of the ring's centre off its bones (layOnBones' CONTACT_SHIFT slots, for this muscle when
+ * `laid`; else 0).
+ */
+function outerHeight(w: ShapeWork, out: ShapeFrame, m: number, laid: boolean): void {
+  const rings = out.rings;
+  const slots = w.contactSlots;
+  const base = m * MUSCLE_STRIDE_;
+  let outer = 0;
+  for (let k = 0; k < BELLY_RINGS_; k++) {
+    const b = rings[base + (BELLY_FIRST_ + k) * RING_STRIDE_ + R_B];
+    outer = Math.max(outer, laid ? b + slots[CONTACT_SHIFT_ + k] : b);
+  }
+  out.metrics[m * METRIC_STRIDE_ + M_OUTER] = outer;
 }
 
 function dist(p: ArrayLike<number>, i: number, j: number): number {

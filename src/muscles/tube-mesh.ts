@@ -90,12 +90,8 @@ const tangent = new Float64Array(3);
 const w = new Float64Array(3);
 
 /** w_k = normalize(t_k x u_k) of ring k into `w`; false when the ring has no tangent. */
-function ringAxes(rings: ArrayLike<number>, r: number, m: number, k: number, tangents?: Float64Array): boolean {
-  if (tangents) {
-    tangent[0] = tangents[3 * k]!;
-    tangent[1] = tangents[3 * k + 1]!;
-    tangent[2] = tangents[3 * k + 2]!;
-  } else if (!ringTangent_(rings, m, k, tangent, 0)) return false;
+function ringAxes(rings: ArrayLike<number>, r: number, m: number, k: number): boolean {
+  if (!ringTangent_(rings, m, k, tangent, 0)) return false;
   const ux = rings[r + R_UX];
   const uy = rings[r + R_UY];
   const uz = rings[r + R_UZ];
@@ -177,98 +173,104 @@ export function bellyVolume(rings: ArrayLike<number>, m: number, mirrored: boole
 /** The belly volume (bellyVolume's), left in bellyVolumeSlot[0]: the per-frame path's form (no float returned). */
 export const bellyVolumeSlot = new Float64Array(1);
 
-/** bellyVolume into bellyVolumeSlot[0]. */
-export function measureBelly(rings: ArrayLike<number>, m: number, mirrored: boolean, tangents?: Float64Array): void {
-  const sign = mirrored ? -1 : 1;
-  bandSum[3] = 0;
-  // Ring k's axes in A, ring k + 1's in B; the two buffers swap roles each step (no copy).
-  let A = axesA;
-  let B = axesB;
-  ringAxes6(rings, m, BELLY_FIRST_, sign, tangents, A);
-  for (let k = BELLY_FIRST_; k < BELLY_LAST_; k++) {
-    ringAxes6(rings, m, k + 1, sign, tangents, B);
-    closedBand(rings, m * MUSCLE_STRIDE_ + k * RING_STRIDE_, A, B);
-    const next = A;
-    A = B;
-    B = next;
-  }
-  bellyVolumeSlot[0] = (sign * bandSum[3]) / 6;
-}
-
-const axesA = new Float64Array(9);
-const axesB = new Float64Array(9);
+/** Scratch: ring tangents for measureBelly's callers that have none (zero where a ring has no tangent). */
+const ownTangents = new Float64Array(3 * RINGS_);
 const HALF_N_SIN = (TUBE_SIDES_ / 2) * Math.sin((2 * Math.PI) / TUBE_SIDES_);
 const HALF_N_ONE_MINUS_COS = (TUBE_SIDES_ / 2) * (1 - Math.cos((2 * Math.PI) / TUBE_SIDES_));
 
 /**
- * alpha = a u, beta = sign b w and alpha x beta of ring k into out[0..8] (zero without a tangent).
- * `tangents`: the muscle's ring tangents (3 per ring, ringTangent's), when the caller has them already.
+ * bellyVolume into bellyVolumeSlot[0]. `tangents`: the muscle's ring tangents (3 per ring,
+ * ringTangent's), when the caller has them already; else they are taken here.
  */
-function ringAxes6(
-  rings: ArrayLike<number>,
-  m: number,
-  k: number,
-  sign: number,
-  tangents: Float64Array | undefined,
-  out: Float64Array,
-): void {
-  const r = m * MUSCLE_STRIDE_ + k * RING_STRIDE_;
-  if (!ringAxes(rings, r, m, k, tangents)) {
-    out.fill(0);
-    return;
+export function measureBelly(rings: ArrayLike<number>, m: number, mirrored: boolean, tangents?: Float64Array): void {
+  let t = tangents;
+  if (!t) {
+    t = ownTangents;
+    for (let k = BELLY_FIRST_; k <= BELLY_LAST_; k++) {
+      if (ringTangent_(rings, m, k, t, 3 * k)) continue;
+      t[3 * k] = t[3 * k + 1] = t[3 * k + 2] = 0;
+    }
   }
-  const a = rings[r + R_A];
-  const b = sign * rings[r + R_B];
-  const x0 = a * rings[r + R_UX],
-    x1 = a * rings[r + R_UY],
-    x2 = a * rings[r + R_UZ];
-  const y0 = b * w[0],
-    y1 = b * w[1],
-    y2 = b * w[2];
-  out[0] = x0;
-  out[1] = x1;
-  out[2] = x2;
-  out[3] = y0;
-  out[4] = y1;
-  out[5] = y2;
-  out[6] = x1 * y2 - x2 * y1;
-  out[7] = x2 * y0 - x0 * y2;
-  out[8] = x0 * y1 - x1 * y0;
-}
-
-/** Adds f (p[i] x q[j]) into `sum` (3-vectors). */
-function addCross(sum: Float64Array, f: number, p: Float64Array, i: number, q: Float64Array, j: number): void {
-  const x0 = p[i],
-    x1 = p[i + 1],
-    x2 = p[i + 2];
-  const y0 = q[j],
-    y1 = q[j + 1],
-    y2 = q[j + 2];
-  sum[0] += f * (x1 * y2 - x2 * y1);
-  sum[1] += f * (x2 * y0 - x0 * y2);
-  sum[2] += f * (x0 * y1 - x1 * y0);
+  bandsVolume(rings, m, mirrored ? -1 : 1, t);
 }
 
 /**
- * closedBand's cross sum (0..2) and the running 6 V of the bands so far (3): a slot, not a return value,
- * since a float returned from a call V8 does not inline is boxed on the heap, per band.
+ * The sum of bellyVolume's closed bands in one pass, every ring's alpha = a u, beta = sign b w and
+ * alpha x beta computed once and carried to the next band in locals (no scratch buffers: this runs once
+ * per muscle per frame), into bellyVolumeSlot[0]. A ring whose tangent is zero has none and collapses
+ * to its centre.
  */
-const bandSum = new Float64Array(4);
-
-/** Adds 6 V of the band from ring r (axes A: alpha, beta, alpha x beta) to the next ring (B: gamma, delta, ...), both caps, to bandSum[3]. */
-function closedBand(rings: ArrayLike<number>, r: number, A: Float64Array, B: Float64Array): void {
-  const n = r + RING_STRIDE_;
-  const hx = rings[n + R_CX] - rings[r + R_CX];
-  const hy = rings[n + R_CY] - rings[r + R_CY];
-  const hz = rings[n + R_CZ] - rings[r + R_CZ];
-  const v = bandSum;
+function bandsVolume(rings: ArrayLike<number>, m: number, sign: number, t: Float64Array): void {
+  const base = m * MUSCLE_STRIDE_;
   const own = 2 * HALF_N_SIN;
-  v[0] = own * (A[6] + B[6]);
-  v[1] = own * (A[7] + B[7]);
-  v[2] = own * (A[8] + B[8]);
-  addCross(v, HALF_N_ONE_MINUS_COS, A, 0, B, 0);
-  addCross(v, HALF_N_ONE_MINUS_COS, A, 3, B, 3);
-  addCross(v, HALF_N_SIN, B, 0, A, 3);
-  addCross(v, HALF_N_SIN, A, 0, B, 3);
-  v[3] += hx * v[0] + hy * v[1] + hz * v[2];
+  let sum = 0;
+  let pcx = 0,
+    pcy = 0,
+    pcz = 0;
+  let pax = 0,
+    pay = 0,
+    paz = 0;
+  let pbx = 0,
+    pby = 0,
+    pbz = 0;
+  let pnx = 0,
+    pny = 0,
+    pnz = 0;
+  for (let k = BELLY_FIRST_; k <= BELLY_LAST_; k++) {
+    const r = base + k * RING_STRIDE_;
+    const tx = t[3 * k];
+    const ty = t[3 * k + 1];
+    const tz = t[3 * k + 2];
+    const ux = rings[r + R_UX];
+    const uy = rings[r + R_UY];
+    const uz = rings[r + R_UZ];
+    // w = normalize(t x u), folded into beta's factor.
+    const wx = ty * uz - tz * uy;
+    const wy = tz * ux - tx * uz;
+    const wz = tx * uy - ty * ux;
+    const has = tx !== 0 || ty !== 0 || tz !== 0;
+    const a = has ? rings[r + R_A] : 0;
+    const b = has ? (sign * rings[r + R_B]) / (Math.sqrt(wx * wx + wy * wy + wz * wz) || 1) : 0;
+    const ax = a * ux,
+      ay = a * uy,
+      az = a * uz;
+    const bx = b * wx,
+      by = b * wy,
+      bz = b * wz;
+    const nx = ay * bz - az * by;
+    const ny = az * bx - ax * bz;
+    const nz = ax * by - ay * bx;
+    const cx = rings[r + R_CX];
+    const cy = rings[r + R_CY];
+    const cz = rings[r + R_CZ];
+    if (k > BELLY_FIRST_) {
+      // The band from the previous ring (alpha, beta) to this one (gamma, delta): bellyVolume's 6 V.
+      const vx =
+        own * (pnx + nx) +
+        HALF_N_ONE_MINUS_COS * (pay * az - paz * ay + (pby * bz - pbz * by)) +
+        HALF_N_SIN * (ay * pbz - az * pby + (pay * bz - paz * by));
+      const vy =
+        own * (pny + ny) +
+        HALF_N_ONE_MINUS_COS * (paz * ax - pax * az + (pbz * bx - pbx * bz)) +
+        HALF_N_SIN * (az * pbx - ax * pbz + (paz * bx - pax * bz));
+      const vz =
+        own * (pnz + nz) +
+        HALF_N_ONE_MINUS_COS * (pax * ay - pay * ax + (pbx * by - pby * bx)) +
+        HALF_N_SIN * (ax * pby - ay * pbx + (pax * by - pay * bx));
+      sum += (cx - pcx) * vx + (cy - pcy) * vy + (cz - pcz) * vz;
+    }
+    pcx = cx;
+    pcy = cy;
+    pcz = cz;
+    pax = ax;
+    pay = ay;
+    paz = az;
+    pbx = bx;
+    pby = by;
+    pbz = bz;
+    pnx = nx;
+    pny = ny;
+    pnz = nz;
+  }
+  bellyVolumeSlot[0] = (sign * sum) / 6;
 }

@@ -216,13 +216,13 @@ describe('muscle set', () => {
     // fibres is L0 / 0.66 = 19.3 cm (L0 12.7 cm) and TF = LT - (L0 / 0.66 - L0) = 27.7 - 6.6 = 21.1 cm
     // of free tendon, where L0 : LT gave 8.7 cm and a belly of 31.7 cm.
     expect(bellyArchitecture('BIClong')!.fibreShare).toBeCloseTo(0.66, 12);
-    // Ward 2009 gluteus maximus 15.69 / 26.95 cm; Lieber 1990 ECRL 7.63 / 9.37 cm; Jacobson 1992 APL
-    // 5.81 / 16.04 cm (architecture.ts).
+    // Ward 2009 gluteus maximus 15.69 / 26.95 cm; Jacobson 1992 APL 5.81 / 16.04 cm (architecture.ts).
+    // Lieber 1990's ECRL is not used: its transcribed muscle length is its optimal fibre length.
     expect(bellyArchitecture('glmax2')!.fibreShare).toBeCloseTo(0.5822, 4);
-    expect(bellyArchitecture('ECRL')!.fibreShare).toBeCloseTo(0.8143, 4);
+    expect(bellyArchitecture('ECRL')).toBeNull();
     expect(bellyArchitecture('APL')!.fibreShare).toBeCloseTo(0.3622, 4);
     for (const side of ['r', 'l'])
-      for (const base of ['BIClong', 'ECRL', 'APL', 'glmax1', 'glmax2']) {
+      for (const base of ['BIClong', 'APL', 'glmax1', 'glmax2']) {
         const name = `${base}_${side}`;
         const f = bellyArchitecture(base)!.fibreShare;
         const L0 = param(name, PARAM.fibreLength);
@@ -232,8 +232,9 @@ describe('muscle set', () => {
         // and not what the rule would give (at least 3 cm apart for each of them)
         expect(Math.abs(TF - rule(name)), name).toBeGreaterThan(0.03);
       }
-    // ECRL: belly L0 / f = 9.3 / 0.814 = 11.4 cm, 22.2 cm of its 24.3 cm LT free (the rule: 6.7 cm).
-    expect(param('ECRL_r', PARAM.freeTendonLength) * 100).toBeCloseTo(22.2, 1);
+    // ECRL keeps the rule: 6.7 cm of its 24.3 cm LT free.
+    expect(param('ECRL_r', PARAM.freeTendonLength)).toBeCloseTo(rule('ECRL_r'), 12);
+    expect(param('ECRL_r', PARAM.freeTendonLength) * 100).toBeCloseTo(6.7, 1);
     // Gluteus maximus: L0 / f (25 cm) is longer than the path, so no free tendon at all (rule: 3.7 cm).
     expect(param('glmax1_r', PARAM.freeTendonLength)).toBe(0);
     // No measurement: the short head keeps L0 : LT.
@@ -250,10 +251,10 @@ describe('muscle set', () => {
     expect(measuredFibreShare(bic, bic.fibreLength * (1 + FIBRE_LENGTH_TOLERANCE) * 1.01)).toBeNaN();
     expect(measuredFibreShare(null, 0.1)).toBeNaN();
     // Every measured part with a rigid tendon has the measured fibres (L0 / optimal fibre length:
-    // BIClong 0.99, ECRL 0.99, APL 1.11, glmax1 0.94, glmax2 1.00), so no entry is dead data; glmax3
+    // BIClong 0.99, APL 1.11, glmax1 0.94, glmax2 1.00), so no entry is dead data; glmax3
     // has no rigid tendon (LT = 0), where a share changes nothing.
     const parts = measuredArchitectureParts();
-    expect(parts.sort()).toEqual(['APL', 'BIClong', 'ECRL', 'glmax1', 'glmax2', 'glmax3']);
+    expect(parts.sort()).toEqual(['APL', 'BIClong', 'glmax1', 'glmax2', 'glmax3']);
     for (const base of parts)
       for (const side of ['r', 'l']) {
         const c = muscleConstants(model.muscles.find((m) => m.name === `${base}_${side}`)!);
@@ -425,13 +426,11 @@ describe('muscle shapes on MuJoCo paths', () => {
       expect(belly(m) / out.metrics[m * METRIC_STRIDE + METRIC.length], name).toBeGreaterThan(share);
     }
     // Bellies from measured architecture (architecture.ts), belly / path, peak radius, with L0 : LT's
-    // in brackets: biceps long head 21.7 / 42.9 cm, 1.4 cm (33.3 cm, 1.1 cm); ECRL 11.0 / 33.2 cm,
-    // 1.5 cm (26.5 cm, 1.0 cm); APL 19.2 / 20.2 cm, 0.61 cm (15.0 cm, 0.70 cm); gluteus maximus 1 and 2
-    // the whole path, 19.1 and 21.8 cm, 2.8 and 2.7 cm (15.5 and 17.1 cm, 3.2 and 3.0 cm); their rings
+    // in brackets: biceps long head 21.7 / 42.9 cm, 1.4 cm (33.3 cm, 1.1 cm); APL 19.2 / 20.2 cm,
+    // 0.61 cm (15.0 cm, 0.70 cm); gluteus maximus 1 and 2 the whole path, 19.1 and 21.8 cm, 2.8 and 2.7 cm (15.5 and 17.1 cm, 3.2 and 3.0 cm); their rings
     // run up to 1.3 % longer than the path, shifted sideways to lie side by side in the fan (shape.ts).
     for (const [name, low, high] of [
       ['BIClong_r', 0.48, 0.53],
-      ['ECRL_r', 0.3, 0.36],
       ['APL_r', 0.93, 0.97],
       ['glmax1_r', 0.99, 1.02],
       ['glmax2_r', 0.99, 1.02],
@@ -508,22 +507,35 @@ describe('muscle bellies and the bones (subject 60 at rest, through the app chai
       inside += k;
       total += end - first;
     });
-    // Measured: 6.28 % of all 69888 belly vertices (7.82 % with round bellies through the bones,
-    // before bone-contact.ts; 7.73 % before the gluteus maximus, ECRL and APL took their measured
-    // architecture: their longer or fatter bellies reach further into the pelvis, femur and radius,
-    // glmax1 23 / 168 from 11, glmax2 12 from 7, ECRL 19 from 9, APL 6 from 0); the biceps long head
+    // Measured: 5.05 % of all 69888 belly vertices (5.16 % while a single muscle's rings on a bone
+    // were flattened at their own size, not in the shape of its longest length: bone-contact.ts;
+    // 5.20 % before the ulnae and tibiae were closed at build time, 5.21 % before the humeri and
+    // pelvis: mesh-repair.ts; 5.23 % while the bone fields' sign was one ray's parity, which marked
+    // nodes centimetres off the open meshes inside: bone-field.ts; 5.20 % before the fans' wide axes
+    // pointed across the sheet: shape.ts, fanAxis; 5.37 % while the single muscles met only the bones
+    // their paths are attached to or wrap round, not those between: bone-contact.ts), 6.22 % before
+    // the radius mesh was closed at build
+    // time (scripts/anatomy/mesh-repair.ts: cracked, its inside test counted points a centimetre off
+    // it, 677 vertices in the left radius against 160 in its mirror image, 118 and 121 closed); before
+    // that 7.82 % with round bellies through the bones,
+    // before bone-contact.ts; 7.73 % before the gluteus maximus and APL took their measured
+    // architecture: their longer or fatter bellies reach further into the pelvis and femur, glmax1
+    // 23 / 168 from 11, glmax2 12 from 7, APL 6 from 0; 6.28 % while ECRL had a misread one, 19 of
+    // its 168 in the radius where the L0 : LT rule's belly has 6); the biceps long head
     // 32 / 168 right, 24 / 168 left (57 and 61 before its measured aponeurosis shortened its belly).
-    // Part of what is left is the measure's: the radius mesh is not closed (70 open edges), so its
-    // inside test counts points a centimetre off it.
-    expect(inside / total).toBeLessThan(0.066);
+    expect(inside / total).toBeLessThan(0.054);
     for (const side of ['r', 'l']) expect(share.get(`BIClong_${side}`)).toBeLessThan(0.2);
     // The vasti lie on the femur (round: lateralis, medialis, intermedius 14, 24 and 19 of their 168
-    // belly vertices in it on the right, 14, 24, 20 on the left; on their bones 3, 3, 5 and 4, 2, 5).
+    // belly vertices in it on the right, 14, 24, 20 on the left; on their bones 6, 3, 3 and 7, 3, 3;
+    // 3, 3, 5 and 4, 2, 5 while flattened at their own size).
     for (const name of ['vaslat_r', 'vasmed_r', 'vasint_r', 'vaslat_l', 'vasmed_l', 'vasint_l'])
       expect(inFemur.get(name), name).toBeLessThanOrEqual(VASTI_IN_FEMUR);
-    // Short flat muscles are sheets on their bones, not balls: thickness b well under the path
-    // length (round: anconeus 2.32 cm on a 2.3 cm path, pronator quadratus 2.08 cm on 2.9 cm), as
-    // wide as the flattest ellipse allows where they press on the bone.
+    // Short flat muscles lie flattened on their bones, not as balls: round, the anconeus is 2.32 cm
+    // thick (b) on a 2.3 cm path, the pronator quadratus 2.08 cm on 2.9 cm. At rest both are near
+    // their shortest (elbow straight, forearm turned), so they have swollen from the shape they have
+    // at their longest (bone-contact.ts: measured b / path and a / b: anconeus 0.71 and 1.79 right,
+    // 0.72 and 1.62 left; pronator quadratus 0.59 and 2.25 both sides; flattened at their own size,
+    // b / path was under 0.5 and a / b over 2).
     for (const name of ['ANC_r', 'ANC_l', 'PQ_r', 'PQ_l']) {
       const m = subject.system.elements.findIndex((e) => e.name === name);
       let b = 0;
@@ -533,8 +545,8 @@ describe('muscle bellies and the bones (subject 60 at rest, through the app chai
         a = Math.max(a, frame.rings[m * MUSCLE_STRIDE + k * RING_STRIDE + RING.a]);
       }
       const length = frame.metrics[m * METRIC_STRIDE + METRIC.length];
-      expect(b / length, name).toBeLessThan(0.5);
-      expect(a / b, name).toBeGreaterThan(2);
+      expect(b / length, name).toBeLessThan(0.75);
+      expect(a / b, name).toBeGreaterThan(1.5);
     }
   });
 });

@@ -74,6 +74,11 @@ describe('fan muscles: parts edge to edge', () => {
     expect(all.every(Number.isFinite)).toBe(true);
     // The gluteus maximus's parts overlapped by up to 4.2 cm; now by 1.3 at most.
     expect(Math.min(...gaps.get('gluteus_maximus')!)).toBeGreaterThan(-0.015);
+    // The deltoid's parts are staggered along the fibres round the humeral head (ring 7 of DELT1 lies
+    // beside ring 12 of DELT2): with the wide axis from the neighbours' rings k they overlapped by
+    // up to 2.12 cm, with it towards the nearest points of their centre lines by 1.64 (median |gap|
+    // 1.18 -> 1.01 cm).
+    expect(Math.min(...gaps.get('deltoid')!)).toBeGreaterThan(-0.018);
     // The latissimus is a thin broad sheet: wider than 4 x its thickness somewhere along the belly.
     const lat = set.muscles.findIndex((m) => m.name === 'LAT3_r');
     const o = lat * MUSCLE_STRIDE + 9 * RING_STRIDE;

@@ -17,6 +17,7 @@ import {
   type MuscleLengthsReply,
   type MuscleLengthsRequest,
 } from '../../src/workers/muscle-lengths-protocol.ts';
+import { channelWorker } from './channel-worker.ts';
 import { loadMotion, type MuscleSubject, muscleSubject } from './muscle-subject.ts';
 
 let motion: AmcData;
@@ -30,31 +31,12 @@ beforeAll(() => {
   motion = { ...full, frameCount: frames, data: full.data.subarray(0, frames * full.channelCount) };
 });
 
-/** The batch worker's handler behind a MessageChannel, shaped like a Worker. */
-function channelWorker(answers = Infinity): MuscleLengthsWorkerLike & { posted: number } {
-  const { port1, port2 } = new MessageChannel();
+/** The batch worker's handler behind a MessageChannel (channel-worker.ts); it hangs after `answers` replies. */
+function lengthsWorker(answers = Infinity): MuscleLengthsWorkerLike & { posted: number } {
   let answered = 0;
-  // After `answers` replies the worker hangs (what a dead worker looks like to the client).
-  const handle = createMuscleLengthsHandler((m, t) => answered++ < answers && port2.postMessage(m, t));
-  port2.onmessage = (ev: MessageEvent<MuscleLengthsRequest>) => handle(ev.data);
-  const target = new EventTarget();
-  port1.onmessage = (ev: MessageEvent<MuscleLengthsReply>) =>
-    target.dispatchEvent(new MessageEvent('message', { data: ev.data }));
-  const w = {
-    posted: 0,
-    postMessage(m: MuscleLengthsRequest, t: Transferable[]) {
-      w.posted++;
-      port1.postMessage(m, t);
-    },
-    addEventListener(type: string, fn: (e: never) => void) {
-      target.addEventListener(type, fn as EventListener);
-    },
-    terminate() {
-      port1.close();
-      port2.close();
-    },
-  };
-  return w;
+  return channelWorker<MuscleLengthsRequest, MuscleLengthsReply>((post) =>
+    createMuscleLengthsHandler((m, t) => answered++ < answers && post(m, t)),
+  );
 }
 
 describe('muscle names', () => {
@@ -165,7 +147,7 @@ describe('whole-clip muscle track', () => {
       client: { worker: false },
     });
     expect(main.mode).toBe('main');
-    const worker = channelWorker();
+    const worker = lengthsWorker();
     const viaWorker = computeMuscleTrack({
       system: subject.system,
       place: subject.place,
@@ -185,7 +167,7 @@ describe('whole-clip muscle track', () => {
 
   it('redoes on the main thread the batches a worker took with it when it hung, with the same lengths', async () => {
     const expected = direct();
-    const worker = channelWorker(1);
+    const worker = lengthsWorker(1);
     const job = computeMuscleTrack({
       system: subject.system,
       place: subject.place,
