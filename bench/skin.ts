@@ -4,7 +4,7 @@
 //   skin deform CPU reference    skinPoints over the 13,380 vertices (the CLI's and the tests' path;
 //                                the app deforms on the GPU), ms/frame
 //   skin deform CPU with bulge   the same with the muscles' bulge (src/skin/bulge.ts displaceBind first)
-//   skin bulge values            setBulge from a muscle frame's rings: what the main thread adds per
+//   skin bulge values            setBulge from a muscle frame's metrics: what the main thread adds per
 //                                frame for the bulge (the vertex shader does the rest), us/frame
 //   skin joint pushes            setSkinVolume: the volume correction's pushes from a pose (src/skin/volume.ts),
 //                                what the main thread adds per frame for it, us/frame
@@ -21,7 +21,9 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 
+import { decodeAnatomyAsset } from '../src/anatomy/asset.ts';
 import { loadBodyModel } from '../src/anatomy/body-model-io.ts';
+import type { BonesHeader } from '../src/anatomy/types.ts';
 import { parseAmc, parseAsf } from '../src/formats/index.ts';
 import { buildSkeleton, computePose, createPose } from '../src/kinematics/index.ts';
 import {
@@ -30,6 +32,7 @@ import {
   createSkinPose,
   decodeSkinAsset,
   fitSkin,
+  keepFrame,
   poseDualQuats,
   setBulge,
   setSkinVolume,
@@ -73,18 +76,20 @@ bench('skin deform CPU reference', 'ms/frame', () => {
 });
 
 const model = join(ROOT, 'public', 'anatomy', 'myofullbody.json');
-const muscles = createSkinMuscles(skeleton, loadBodyModel(readFileSync(model, 'utf8'), model))!;
-const restRings = Float32Array.from(muscles.evaluate(poses[0]).rings);
+const bonesFile = join(ROOT, 'public', 'anatomy', 'myosuite-bones.bin');
+const bones = decodeAnatomyAsset<BonesHeader>(readFileSync(bonesFile), bonesFile);
+const muscles = createSkinMuscles(skeleton, loadBodyModel(readFileSync(model, 'utf8'), model), bones)!;
+const restFrame = keepFrame(muscles.evaluate(poses[0]));
 const muscleCount = muscles.system.elements.length;
-const bulge = skinBulgeAtRest(fit, restRings, muscleCount);
-/** Muscle rings of a few frames (the worker's output), to feed setBulge. */
-const frameRings = [0, 500, 1000, 1686].map((f) => Float32Array.from(muscles.evaluate(poses[f]).rings));
+const bulge = skinBulgeAtRest(fit, restFrame, muscleCount);
+/** Muscle metrics of a few frames (the worker's output), to feed setBulge. */
+const frameMetrics = [0, 500, 1000, 1686].map((f) => muscles.evaluate(poses[f]).metrics.slice());
 
 bench('skin deform CPU with bulge', 'ms/frame', () => {
   const frames = 200;
   const t = timePerCall(() => {
     for (let f = 0; f < frames; f++) {
-      setBulge(bulge, frameRings[f % frameRings.length]);
+      setBulge(bulge, frameMetrics[f % frameMetrics.length]);
       updateSkinPose(fit, poses[(f * 11) % n], skin, bulge);
     }
     return skin.positions;
@@ -95,16 +100,16 @@ bench('skin deform CPU with bulge', 'ms/frame', () => {
 bench('skin bulge values', 'us/frame', () => {
   const frames = 2000;
   const t = timePerCall(() => {
-    for (let f = 0; f < frames; f++) setBulge(bulge, frameRings[f % frameRings.length]);
+    for (let f = 0; f < frames; f++) setBulge(bulge, frameMetrics[f % frameMetrics.length]);
     return bulge.values;
   });
   return round((t / frames) * 1e6);
 });
 
-bench('skin bulge binding', 'ms', () => round(timePerCall(() => skinBulgeAtRest(fit, restRings, muscleCount)) * 1e3));
+bench('skin bulge binding', 'ms', () => round(timePerCall(() => skinBulgeAtRest(fit, restFrame, muscleCount)) * 1e3));
 
 bench('skin bulge values heap growth', 'bytes/frame', () =>
-  heapGrowth(n, (f) => setBulge(bulge, frameRings[f % frameRings.length])),
+  heapGrowth(n, (f) => setBulge(bulge, frameMetrics[f % frameMetrics.length])),
 );
 
 bench('skin joint pushes', 'us/frame', () => {
@@ -126,7 +131,7 @@ bench('skin fit main thread', 'ms', () =>
 );
 
 bench('skin binding (worker)', 'ms', () =>
-  round(timePerCall(() => bindSkin(skinBindInput(fit, restRings, muscleCount))) * 1e3),
+  round(timePerCall(() => bindSkin(skinBindInput(fit, restFrame, muscleCount))) * 1e3),
 );
 
 bench('skin bone dual quaternions heap growth', 'bytes/frame', () =>

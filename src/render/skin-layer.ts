@@ -61,7 +61,7 @@ import {
 import { MuscleClient } from '../workers/muscle-client.ts';
 import { SkinBindClient } from '../workers/skin-bind-client.ts';
 import { ANATOMY_LAYER_ID } from './anatomy-layer.ts';
-import { fetchOnce } from './assets.ts';
+import { DEFAULT_SKIN_URL, fetchOnce } from './assets.ts';
 import {
   type FigureLayer,
   type FigureLayerContext,
@@ -82,7 +82,6 @@ import {
 
 export const SKIN_LAYER_ID = 'skin';
 export const SKIN_XRAY_LAYER_ID = 'skin-xray';
-export const DEFAULT_SKIN_URL = new URL('/anatomy/sinew-skin.bin', import.meta.url).href;
 
 /** A neutral skin tone (sRGB), and how much of it x-ray lets through. */
 export const SKIN_COLOR = '#d8a88e';
@@ -258,11 +257,11 @@ function skinGeometry(fit: SkinFit, bulge: SkinBulge | null): BufferGeometry {
   return g;
 }
 
-/** A figure's muscles as the skin sees them: the system, its input per pose and its rest rings. */
+/** A figure's muscles as the skin sees them: the system, its input per pose and its rest frame. */
 export interface SkinMuscleSource {
   system: MuscleSystem;
   place: BodyPlacer;
-  restRings: Float32Array;
+  rest: MuscleFrame;
 }
 
 /** Per fit, per muscle source (null: none), the binding. */
@@ -280,7 +279,7 @@ export function skinBindingFor(fit: SkinFit, muscles: SkinMuscleSource | null): 
   let binding = byMuscles.get(muscles);
   if (!binding) {
     binder ??= new SkinBindClient();
-    binding = binder.bind(skinBindInput(fit, muscles?.restRings ?? null, muscles?.system.elements.length ?? 0));
+    binding = binder.bind(skinBindInput(fit, muscles?.rest ?? null, muscles?.system.elements.length ?? 0));
     byMuscles.set(muscles, binding);
   }
   return binding;
@@ -316,8 +315,8 @@ export class SkinLayer implements FigureLayer {
   /** The skin's own muscle client ('skin' view: no muscle layer computes them), made on first use. */
   private client: MuscleClient | null = null;
   private readonly world: Float32Array | null;
-  /** Rings the bulge was last set from (the muscle layer's: new ones arrive as the worker answers). */
-  private bulgeRings: Float32Array | null = null;
+  /** Metrics the bulge was last set from (the muscle layer's: new ones arrive as the worker answers). */
+  private bulgeMetrics: Float32Array | null = null;
   /** The muscles on this thread, for recordings (setSkinSynchronous), made on first use. */
   private syncEvaluator: MuscleEvaluator | null = null;
   private syncFrame: MuscleFrame | null = null;
@@ -422,14 +421,14 @@ export class SkinLayer implements FigureLayer {
     if (synchronousRoots.has(this.ctx.root)) {
       this.syncEvaluator ??= createMuscleEvaluator(this.muscles.system);
       this.syncFrame ??= createMuscleFrame(this.muscles.system);
-      this.showMuscles(this.syncEvaluator.evaluate(this.world, this.syncFrame).rings);
+      this.showMuscles(this.syncEvaluator.evaluate(this.world, this.syncFrame).metrics);
       return;
     }
     // No muscle layer drawn with the skin: the skin asks for the muscles itself (never waits).
     if (!this.client) {
       this.client = new MuscleClient(this.muscles.system);
       this.client.onframe = (frame) => {
-        this.showMuscles(frame.rings);
+        this.showMuscles(frame.metrics);
         this.ctx.invalidate();
       };
     }
@@ -443,16 +442,16 @@ export class SkinLayer implements FigureLayer {
   }
 
   private followMuscleLayer(): void {
-    const rings = this.shownMuscleLayer()?.rings ?? null;
-    if (rings && rings !== this.bulgeRings) this.showMuscles(rings);
+    const metrics = this.shownMuscleLayer()?.metrics ?? null;
+    if (metrics && metrics !== this.bulgeMetrics) this.showMuscles(metrics);
   }
 
-  /** Shows the bulge of a muscle frame (its rings, src/muscles/shape-layout.ts). No allocation. */
-  showMuscles(rings: Float32Array): void {
+  /** Shows the bulge of a muscle frame (its metrics, src/muscles/shape-layout.ts). No allocation. */
+  showMuscles(metrics: Float32Array): void {
     const bulge = this.bulge;
     if (this.disposed || !bulge) return;
-    this.bulgeRings = rings;
-    setBulge(bulge, rings);
+    this.bulgeMetrics = metrics;
+    setBulge(bulge, metrics);
     this.uniforms.muscleBulge.value.set(bulge.values);
   }
 
@@ -473,9 +472,9 @@ export class SkinLayer implements FigureLayer {
     for (const mesh of this.meshes) mesh.geometry = this.geometry;
     old.dispose();
     // The new binding has its own slots: refill them from the last muscles seen.
-    const rings = this.bulgeRings ?? this.client?.latest?.rings ?? null;
+    const metrics = this.bulgeMetrics ?? this.client?.latest?.metrics ?? null;
     this.uniforms.muscleBulge.value.fill(0);
-    if (rings) this.showMuscles(rings);
+    if (metrics) this.showMuscles(metrics);
     if (this.lastPose) this.update(this.lastPose);
     this.ctx.invalidate();
   }
@@ -501,8 +500,8 @@ export interface SkinLayerOptions {
 
 /**
  * The figure's muscles for the skin: the body model fitted (shared with the muscle layer), its
- * system and the rest pose's rings (one evaluation on this thread, once per figure). Null when the
- * body model cannot be had: the skin is then drawn without the bulge.
+ * system and the rest pose's muscle frame (one evaluation on this thread, once per figure). Null
+ * when the body model cannot be had: the skin is then drawn without the bulge.
  */
 export async function loadSkinMuscles(ctx: FigureLayerContext, modelUrl?: string): Promise<SkinMuscleSource | null> {
   try {
@@ -513,7 +512,7 @@ export async function loadSkinMuscles(ctx: FigureLayerContext, modelUrl?: string
     const world = new Float32Array(system.inputLength);
     place(ctx.rest, world);
     const rest = createMuscleEvaluator(system).evaluate(world, createMuscleFrame(system));
-    return { system, place, restRings: rest.rings };
+    return { system, place, rest };
   } catch {
     return null;
   }

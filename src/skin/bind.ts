@@ -5,6 +5,7 @@
 
 import { createPose, restPose } from '../kinematics/fk.ts';
 import type { Skeleton } from '../kinematics/types.ts';
+import type { MuscleFrame } from '../muscles/evaluate.ts';
 import { bindSkinBulge, type SkinBulge } from './bulge.ts';
 import { DQ_STRIDE, poseDualQuats, skinPoints } from './dq.ts';
 import type { SkinFit } from './fit.ts';
@@ -16,8 +17,8 @@ export type PlainSkeleton = Omit<Skeleton, 'indexOf'>;
 export interface SkinBindInput extends Omit<VolumeFitInput, 'skeleton'> {
   skeleton: PlainSkeleton;
   perMetre: number;
-  /** The muscles' rings at the rest pose (metres) and their count, or null: no bulge. */
-  restRings: Float32Array | null;
+  /** The muscles' frame at the rest pose (metres) and their count, or null: no bulge. */
+  rest: MuscleFrame | null;
   muscleCount: number;
 }
 
@@ -27,7 +28,7 @@ export interface SkinBinding {
 }
 
 /** What binding a fit needs (its arrays are shared, not copied: a worker message copies them). */
-export function skinBindInput(fit: SkinFit, restRings: Float32Array | null, muscleCount: number): SkinBindInput {
+export function skinBindInput(fit: SkinFit, rest: MuscleFrame | null, muscleCount: number): SkinBindInput {
   const s = fit.skeleton;
   const skeleton: PlainSkeleton = {
     name: s.name,
@@ -55,7 +56,7 @@ export function skinBindInput(fit: SkinFit, restRings: Float32Array | null, musc
     bindRotations: fit.bindRotations,
     bindOffsets: fit.bindOffsets,
     perMetre: fit.perMetre,
-    restRings,
+    rest,
     muscleCount,
   };
 }
@@ -67,7 +68,7 @@ export function bindSkin(input: SkinBindInput): SkinBinding {
   const fit = { ...input, skeleton };
   return {
     volume: bindSkinVolume(fit),
-    bulge: input.restRings ? bindSkinBulge(fit, restSkin(fit), input.restRings, input.muscleCount) : null,
+    bulge: input.rest ? bindSkinBulge(fit, restSkin(fit), input.rest, input.muscleCount) : null,
   };
 }
 

@@ -1,6 +1,7 @@
 // Muscle bulge: the skin over a muscle follows that muscle's belly. A biceps that shortens as the
-// elbow flexes thickens (the volume-preserving shapes of src/muscles/shape.ts) and lifts the skin over
-// it; a triceps that lengthens thins and lets it sink.
+// elbow flexes thickens (the volume-preserving shapes of src/muscles/shape.ts), swells off the humerus
+// it lies on (src/muscles/bone-contact.ts) and lifts the skin over it; a triceps that lengthens thins
+// and lets it sink.
 //
 // Binding (once per skin fit, deterministic): every skin vertex at rest is bound to the superficial
 // muscles under it, those whose rest belly surface is nearest, at most BULGE_INFLUENCES of them. For
@@ -20,13 +21,19 @@
 //   share_k = t_k / sum_j t_j with t_0 = 1 and t_k = (1 - s^2)^2, s = clamp((g_k - g_0) / SECOND_WITHIN, 0, 1)
 //       for the others: the skin between two bellies follows both, half each where they are equally
 //       near, and one alone where the other is SECOND_WITHIN further (shares sum to 1, continuous).
-// Per frame, per bound muscle m (a slot): its push d_m = b_m - b_m,rest, the change of its belly's
-// peak thickness (the largest ring semi-axis b, across the path and across a fan's sheet) since the
-// rest pose, and per vertex
+// Per frame, per bound muscle m (a slot): its push d_m = h_m - h_m,rest, the change since the rest pose
+// of its belly's outer height h (METRIC.outer, src/muscles/shape-layout.ts): the largest over its
+// rings of b + s, b the ring's semi-axis across the path (and across a fan's sheet), s how far its
+// centre moved out off the bone it lies on (0 off the bones, where h is the peak thickness b). On a
+// bone the ring's inner edge stays on the bone, so its outer surface stands b + s off the path: a
+// shortening biceps rises mostly by moving out, which the change of b alone misses (60_01, right elbow
+// 23 -> 124 degrees: the biceps' peak b +0.7 mm, h +1.9 mm; tests/unit/skin-bulge.test.ts). The rest
+// values h_m,rest are the same metric of the rest frame the skin is bound to (bindSkinBulge). The
+// profile share p_k above scales the whole change, the shift's part too. Per vertex
 //   bind' = bind + n * sum_k weight_k d_(slot_k)
 // with n the vertex's bind normal, before the dual-quaternion blend (src/skin/dq.ts), together with the
 // volume correction's push (src/skin/volume.ts). The CPU reference (displaceBind, src/skin/pose.ts)
-// and the vertex shader (src/render/skin-layer.ts) apply exactly this.
+// and the vertex shader (src/render/skin-layer.ts) apply exactly this, both from setBulge's values.
 // No separate limit: the weights sum to at most 1, so a vertex moves at most as far as its muscles'
 // own surfaces, which the shape model bounds (a belly thins at most to its tendon cord, swells at most
 // to its BELLY_MIN_SHARE length, src/muscles/shape.ts). And nothing is given back: each muscle keeps
@@ -36,7 +43,16 @@
 // Layout (one fact, one place): slots/weights hold BULGE_INFLUENCES per vertex (unused: weight 0),
 // values one float per slot, muscles the muscle system's index of each slot.
 
-import { BELLY_FIRST, BELLY_LAST, MUSCLE_STRIDE, RING, RING_STRIDE } from '../muscles/shape-layout.ts';
+import {
+  BELLY_FIRST,
+  BELLY_LAST,
+  METRIC,
+  METRIC_STRIDE,
+  MUSCLE_STRIDE,
+  RING,
+  RING_STRIDE,
+  type ShapeFrame,
+} from '../muscles/shape-layout.ts';
 import type { SkinFit } from './fit.ts';
 import { slotPush } from './push.ts';
 
@@ -48,12 +64,16 @@ export const BULGE_FULL = 0.03;
 export const BULGE_REACH = 0.05;
 /** A second muscle shares a vertex only if its surface is less than this much further than the nearest one's (metres). */
 const SECOND_WITHIN = 0.01;
+// setBulge's per-frame reads through module constants, not import bindings (namespace getters under
+// the Node loaders: src/muscles/shape.ts).
+const METRIC_STRIDE_ = METRIC_STRIDE;
+const OUTER = METRIC.outer;
 
 export interface SkinBulge {
   /** Muscle system index of each slot. */
   muscles: Int32Array;
-  /** Rest thickness (bellyThickness, metres) of each slot's muscle. */
-  restRadius: Float32Array;
+  /** Rest outer height h (METRIC.outer, metres) of each slot's muscle. */
+  restOuter: Float32Array;
   /** Slot per influence, BULGE_INFLUENCES per vertex. */
   slots: Uint16Array;
   /** Weight per influence (0 = none), BULGE_INFLUENCES per vertex. */
@@ -75,14 +95,15 @@ interface Candidate {
 
 /**
  * Binds the fit's skin to the muscles of a rest frame: `restSkin` the skin posed at rest (pose units,
- * 3 per vertex), `rings` the muscle frame's rings (src/muscles/shape-layout.ts) at the same rest pose (metres).
+ * 3 per vertex), `rest` the muscle frame at the same rest pose.
  */
 export function bindSkinBulge(
   fit: Pick<SkinFit, 'vertexCount' | 'perMetre' | 'bind' | 'triangles'>,
   restSkin: ArrayLike<number>,
-  rings: ArrayLike<number>,
+  rest: ShapeFrame,
   muscleCount: number,
 ): SkinBulge {
+  const rings = rest.rings;
   const boxes = bellyBoxes(rings, muscleCount);
   const peaks = Float64Array.from({ length: muscleCount }, (_, m) => bellyThickness(rings, m));
   const cords = Float64Array.from({ length: muscleCount }, (_, m) => tendonCord(rings, m));
@@ -115,7 +136,7 @@ export function bindSkinBulge(
     }
     bindVertex(best, weights, K * v, chosen);
   }
-  return packSlots(chosen, weights, rings, fit.perMetre);
+  return packSlots(chosen, weights, rest.metrics, fit.perMetre);
 }
 
 /** Per muscle: the box of its belly's ring centres (min xyz, max xyz) and its largest ring radius. */
@@ -211,14 +232,14 @@ function insert(best: Candidate[], muscle: number, gap: number, profile: number)
 }
 
 /** Muscles that any vertex follows become slots (in muscle order). */
-function packSlots(chosen: Int32Array, weights: Float32Array, rings: ArrayLike<number>, perMetre: number): SkinBulge {
+function packSlots(chosen: Int32Array, weights: Float32Array, metrics: ArrayLike<number>, perMetre: number): SkinBulge {
   const used = [...new Set(chosen.filter((m) => m >= 0))].sort((a, b) => a - b);
   const slotOf = new Map(used.map((m, s) => [m, s]));
   const slots = new Uint16Array(chosen.length);
   for (let i = 0; i < chosen.length; i++) slots[i] = chosen[i] >= 0 ? slotOf.get(chosen[i])! : 0;
   return {
     muscles: Int32Array.from(used),
-    restRadius: Float32Array.from(used, (m) => bellyThickness(rings, m)),
+    restOuter: Float32Array.from(used, (m) => metrics[m * METRIC_STRIDE_ + OUTER]),
     slots,
     weights,
     values: new Float32Array(used.length),
@@ -228,20 +249,9 @@ function packSlots(chosen: Int32Array, weights: Float32Array, rings: ArrayLike<n
 
 /** Muscle m's belly thickness: the largest semi-axis b (across the path and a fan's sheet) of its rings. */
 export function bellyThickness(rings: ArrayLike<number>, m: number): number {
-  thicknessInto(rings, m, scratch, 0);
-  return scratch[0];
-}
-
-const scratch = new Float64Array(1);
-
-/**
- * bellyThickness of muscle m into out[i]: the per-frame form, since a float returned from a call V8 does
- * not inline is boxed on the heap (setBulge made 350 bytes of garbage a frame that way).
- */
-function thicknessInto(rings: ArrayLike<number>, m: number, out: Float32Array | Float64Array, i: number): void {
   let b = 0;
   for (let k = BELLY_FIRST; k <= BELLY_LAST; k++) b = Math.max(b, rings[m * MUSCLE_STRIDE + k * RING_STRIDE + RING.b]);
-  out[i] = b;
+  return b;
 }
 
 /** Muscle m's tendon cord radius rT: the thinner end ring of its belly (g(u) = 0 there). */
@@ -250,17 +260,14 @@ function tendonCord(rings: ArrayLike<number>, m: number): number {
   return Math.min(at(BELLY_FIRST), at(BELLY_LAST));
 }
 
-/** This frame's pushes from a muscle frame's rings (or none: null): d_m = b_m - b_m,rest per slot. No allocation. */
-export function setBulge(bulge: SkinBulge, rings: ArrayLike<number> | null): void {
-  const { muscles, restRadius, values, perMetre } = bulge;
-  for (let s = 0; s < muscles.length; s++) {
-    if (!rings) {
-      values[s] = 0;
-      continue;
-    }
-    thicknessInto(rings, muscles[s], values, s);
-    values[s] = (values[s] - restRadius[s]) * perMetre;
-  }
+/**
+ * This frame's pushes from a muscle frame's metrics (or none: null): d_m = h_m - h_m,rest per slot, h
+ * METRIC.outer. No allocation.
+ */
+export function setBulge(bulge: SkinBulge, metrics: ArrayLike<number> | null): void {
+  const { muscles, restOuter, values, perMetre } = bulge;
+  for (let s = 0; s < muscles.length; s++)
+    values[s] = metrics ? (metrics[muscles[s] * METRIC_STRIDE_ + OUTER] - restOuter[s]) * perMetre : 0;
 }
 
 /** Vertex v's push along its normal this frame: sum_k weight_k values[slot_k] (pose units). */

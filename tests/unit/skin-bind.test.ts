@@ -12,6 +12,7 @@ import {
   createSkinMuscles,
   decodeSkinAsset,
   fitSkin,
+  keepFrame,
   setSkinVolume,
   type SkinBinding,
   skinBindInput,
@@ -19,7 +20,7 @@ import {
   type SkinFit,
 } from '../../src/skin/index.ts';
 import { createSkinBindHandler, type SkinBindAnswer } from '../../src/workers/skin-bind-protocol.ts';
-import { bodyModel, muscleSubject } from './muscle-subject.ts';
+import { bodyModel, boneAsset, muscleSubject } from './muscle-subject.ts';
 
 const asset = decodeSkinAsset(readFileSync('public/anatomy/sinew-skin.bin'));
 const { skeleton } = muscleSubject('60', '60.asf');
@@ -34,13 +35,13 @@ describe('skin binding in a worker', () => {
   it('binds from a structured clone exactly as on the main thread', () => {
     const unbound = fitted(false);
     expect(unbound.volume.joints).toHaveLength(0);
-    const muscles = createSkinMuscles(skeleton, bodyModel())!;
+    const muscles = createSkinMuscles(skeleton, bodyModel(), boneAsset())!;
     const rest = restPose(skeleton, createPose(skeleton));
-    const restRings = Float32Array.from(muscles.evaluate(rest).rings);
+    const restFrame = keepFrame(muscles.evaluate(rest));
     const count = muscles.system.elements.length;
     const replies: SkinBindAnswer[] = [];
     const handle = createSkinBindHandler((m) => replies.push(structuredClone(m)));
-    handle({ type: 'bind', id: 7, input: structuredClone(skinBindInput(unbound, restRings, count)) });
+    handle({ type: 'bind', id: 7, input: structuredClone(skinBindInput(unbound, restFrame, count)) });
     expect(replies).toHaveLength(1);
     expect(replies[0]).toMatchObject({ type: 'bound', id: 7 });
     const { volume, bulge } = (replies[0] as { binding: SkinBinding }).binding;
@@ -49,7 +50,7 @@ describe('skin binding in a worker', () => {
     expect(Array.from(volume.joints)).toEqual(Array.from(direct.joints));
     expect(Array.from(volume.coefficients)).toEqual(Array.from(direct.coefficients));
     expect(Array.from(volume.weights)).toEqual(Array.from(direct.weights));
-    const mainBulge = skinBulgeAtRest(unbound, restRings, count);
+    const mainBulge = skinBulgeAtRest(unbound, restFrame, count);
     expect(Array.from(bulge!.weights)).toEqual(Array.from(mainBulge.weights));
     expect(Array.from(bulge!.muscles)).toEqual(Array.from(mainBulge.muscles));
     // Without muscles: the volume correction alone; and it is zero at the rest pose.

@@ -1,7 +1,8 @@
 // The muscle bulge (src/skin/bulge.ts): the skin over a muscle follows its belly. Measured on a real
 // CMU frame pair: salsa 60_01, the right elbow at about 23 degrees (frame 1656) and 124 degrees (frame
-// 1686, a quarter second later): the anterior upper arm grows by about what the biceps' bellies swell,
-// its girth grows, and the plain skinning alone does neither.
+// 1686, a quarter second later), with the muscles the app draws (on their bones): the anterior upper
+// arm grows by about what the biceps' outer surface rises, its girth grows though the triceps thins
+// behind, and the plain skinning alone changes neither.
 
 import { readFileSync } from 'node:fs';
 
@@ -9,6 +10,7 @@ import { describe, expect, it } from 'vitest';
 
 import { closedMeshVolume } from '../../src/anatomy/closed-mesh.ts';
 import { computePose, createPose, type Pose, restPose } from '../../src/kinematics/index.ts';
+import { METRIC, METRIC_STRIDE } from '../../src/muscles/shape-layout.ts';
 import {
   bellyThickness,
   bindSkinBulge,
@@ -18,6 +20,7 @@ import {
   decodeSkinAsset,
   fitSkin,
   InsideTest,
+  keepFrame,
   setBulge,
   skinBulgeAtRest,
   type SkinFit,
@@ -25,7 +28,7 @@ import {
   vertexAreas,
   vertexPush,
 } from '../../src/skin/index.ts';
-import { allClips, bodyModel, loadMotion, muscleSubject } from './muscle-subject.ts';
+import { allClips, bodyModel, boneAsset, loadMotion, muscleSubject } from './muscle-subject.ts';
 import { sectionAround } from './skin-measure.ts';
 
 const asset = decodeSkinAsset(readFileSync('public/anatomy/sinew-skin.bin'));
@@ -34,10 +37,10 @@ const motion = loadMotion('60', '60.asf', '60_01.amc');
 const fitted = fitSkin(skeleton, asset);
 if (!fitted.supported) throw new Error(fitted.reason);
 const fit: SkinFit = fitted;
-const muscles = createSkinMuscles(skeleton, bodyModel())!;
+const muscles = createSkinMuscles(skeleton, bodyModel(), boneAsset())!;
 const rest = restPose(skeleton, createPose(skeleton));
-const restRings = Float32Array.from(muscles.evaluate(rest).rings);
-const bulge = skinBulgeAtRest(fit, restRings, muscles.system.elements.length);
+const restFrame = keepFrame(muscles.evaluate(rest));
+const bulge = skinBulgeAtRest(fit, restFrame, muscles.system.elements.length);
 const humerus = skeleton.indexOf('rhumerus');
 const radius = skeleton.indexOf('rradius');
 /** Where along the humerus the biceps belly is thickest (shoulder 0, elbow 1). */
@@ -52,25 +55,31 @@ function elbowFlexion(pose: Pose): number {
 }
 
 /** The right upper arm's cross-section at frame f, with and without the bulge (mm), and the volumes. */
-function measure(f: number) {
+function measure(f: number, chain = muscles, bound = bulge) {
   const pose = computePose(skeleton, motion, f, createPose(skeleton));
   const skin = createSkinPose(fit);
-  const rings = muscles.evaluate(pose).rings;
-  setBulge(bulge, rings);
-  updateSkinPose(fit, pose, skin, bulge);
+  const { rings, metrics } = chain.evaluate(pose);
+  setBulge(bound, metrics);
+  updateSkinPose(fit, pose, skin, bound);
   const bulged = sectionAround(pose, humerus, AT, skin.positions, fit.triangles);
   const bulgedVolume = closedMeshVolume(skin.positions, fit.triangles);
   updateSkinPose(fit, pose, skin);
   const plain = sectionAround(pose, humerus, AT, skin.positions, fit.triangles);
   return {
     flexion: elbowFlexion(pose),
-    /** The biceps' two heads' peak belly radius (the muscle layer's own rings), mean of both. */
-    biceps: (bellyThickness(rings, muscleIndex('BIClong_r')) + bellyThickness(rings, muscleIndex('BICshort_r'))) / 2,
+    /** The biceps' two heads' peak belly thickness b (the muscle layer's own rings), mean of both. */
+    biceps: bicepsMean((m) => bellyThickness(rings, m)),
+    /** And their outer height (METRIC.outer: b and the centre's shift off the humerus), what the skin follows. */
+    bicepsOuter: bicepsMean((m) => metrics[m * METRIC_STRIDE + METRIC.outer]),
     bulged,
     plain,
     bulgedVolume,
     plainVolume: closedMeshVolume(skin.positions, fit.triangles),
   };
+}
+
+function bicepsMean(of: (m: number) => number): number {
+  return (of(muscleIndex('BIClong_r')) + of(muscleIndex('BICshort_r'))) / 2;
 }
 
 function muscleIndex(name: string): number {
@@ -89,16 +98,16 @@ function sharedSubjects() {
     const { skeleton } = muscleSubject(dir, clips[0][0]);
     const f = fitSkin(skeleton, asset);
     if (!f.supported) throw new Error(f.reason);
-    const chain = createSkinMuscles(skeleton, bodyModel())!;
+    const chain = createSkinMuscles(skeleton, bodyModel(), boneAsset())!;
     const rest = restPose(skeleton, createPose(skeleton));
-    const rings = Float32Array.from(chain.evaluate(rest).rings);
+    const frame = keepFrame(chain.evaluate(rest));
     const poses = clips.flatMap(([asf, amc]) => {
       const clip = loadMotion(dir, asf, amc);
       return Array.from({ length: 6 }, (_, k) =>
         computePose(skeleton, clip, Math.round((k * (clip.frameCount - 1)) / 5), createPose(skeleton)),
       );
     });
-    return { fit: f, muscles: chain, rest, poses, bulge: skinBulgeAtRest(f, rings, chain.system.elements.length) };
+    return { fit: f, muscles: chain, rest, poses, bulge: skinBulgeAtRest(f, frame, chain.system.elements.length) };
   });
 }
 
@@ -108,9 +117,11 @@ describe('skin muscle bulge', () => {
     const large = measure(1686);
     const lift = large.bulged.anterior - small.bulged.anterior - (large.plain.anterior - small.plain.anterior);
     const swell = large.biceps - small.biceps;
+    const rise = large.bicepsOuter - small.bicepsOuter;
     console.log(
       `right upper arm at ${AT} of the humerus, elbow ${small.flexion.toFixed(0)} -> ${large.flexion.toFixed(0)} deg: ` +
-        `biceps belly radius ${mm(small.biceps)} -> ${mm(large.biceps)} mm; ` +
+        `biceps belly thickness ${mm(small.biceps)} -> ${mm(large.biceps)} mm, outer height ` +
+        `${mm(small.bicepsOuter)} -> ${mm(large.bicepsOuter)} mm; ` +
         `anterior radius ${mm(small.plain.anterior)} -> ${mm(large.plain.anterior)} mm without the bulge, ` +
         `${mm(small.bulged.anterior)} -> ${mm(large.bulged.anterior)} mm with it (lift ${mm(lift)} mm); girth ` +
         `${mm(small.plain.girth)} -> ${mm(large.plain.girth)} mm without, ${mm(small.bulged.girth)} -> ` +
@@ -118,13 +129,20 @@ describe('skin muscle bulge', () => {
     );
     expect(small.flexion).toBeLessThan(30);
     expect(large.flexion).toBeGreaterThan(115);
-    // The biceps shortens and swells (measured: 14.2 -> 16.1 mm, both heads' mean peak radius).
+    // The biceps shortens and swells off the humerus (measured: 14.2 -> 14.9 mm, both heads' mean
+    // peak thickness b; 13.7 -> 13.6 while bellies on a bone were flattened at their own size, 14.2 ->
+    // 16.1 round: src/muscles/bone-contact.ts), and its outer surface rises more, mostly by the
+    // centre moving out (measured: outer height 16.2 -> 18.1 mm).
     expect(swell).toBeGreaterThan(0.0005);
-    // The skin over it rises by about as much (measured: 1.9 mm), the bulge alone.
-    expect(lift).toBeGreaterThan(0.6 * swell);
-    expect(lift).toBeLessThan(1.5 * swell);
-    // And the girth grows with the bulge (measured +5.6 mm: biceps and brachialis swell in front, the
-    // triceps thins behind); the plain skinning keeps it (measured 0.0 mm: src/skin/fit.ts WEIGHT_FLOOR).
+    expect(rise).toBeGreaterThan(2 * swell);
+    // The skin over it rises with that outer surface, the bulge alone (measured: 1.8 mm; 0.7 mm while
+    // the push was the change of b alone, which missed the centre's shift).
+    expect(lift).toBeGreaterThan(0.6 * rise);
+    expect(lift).toBeLessThan(1.5 * rise);
+    // And the girth grows with the bulge (measured +2.5 mm; +0.1 mm while the push was the change of
+    // b alone, +5.6 mm on round bellies): the biceps and brachialis swell in front more than the
+    // triceps thins behind. The plain skinning keeps the girth (measured 0.0 mm: src/skin/fit.ts
+    // WEIGHT_FLOOR).
     expect(large.bulged.girth - small.bulged.girth).toBeGreaterThan(0.0015);
     expect(Math.abs(large.plain.girth - small.plain.girth)).toBeLessThan(0.0005);
     expect(Math.abs(large.plain.anterior - small.plain.anterior)).toBeLessThan(0.0005);
@@ -154,7 +172,7 @@ describe('skin muscle bulge', () => {
     // The muscles keep their own volumes (src/muscles/shape.ts), but the skin over a belly keeps its
     // fat's thickness and follows the belly's surface where it lies now: a belly that lengthens thins
     // under its skin, and the tendon it grows into lifts none. So the bulge changes the body's volume
-    // a little (measured: up to 1.3 % on these frames, mostly less, thinning: thighs and hips flexed, elbows bent).
+    // a little (measured: up to 1.4 % on these frames, mostly less, thinning: thighs and hips flexed, elbows bent).
     let worst = 0,
       worstBulge = 0,
       frames = 0;
@@ -162,7 +180,7 @@ describe('skin muscle bulge', () => {
       const skin = createSkinPose(s.fit);
       const restVolume = closedMeshVolume(updateSkinPose(s.fit, s.rest, skin).positions, s.fit.triangles);
       for (const pose of s.poses) {
-        setBulge(s.bulge, s.muscles.evaluate(pose).rings);
+        setBulge(s.bulge, s.muscles.evaluate(pose).metrics);
         const bulged = closedMeshVolume(updateSkinPose(s.fit, pose, skin, s.bulge).positions, s.fit.triangles);
         const plain = closedMeshVolume(updateSkinPose(s.fit, pose, skin).positions, s.fit.triangles);
         worst = Math.max(worst, Math.abs(bulged / restVolume - 1));
@@ -186,7 +204,7 @@ describe('skin muscle bulge', () => {
     const skin = createSkinPose(fit);
     for (const f of [0, 780, 1656, 1686, motion.frameCount - 1]) {
       const pose = computePose(skeleton, motion, f, createPose(skeleton));
-      setBulge(bulge, muscles.evaluate(pose).rings);
+      setBulge(bulge, muscles.evaluate(pose).metrics);
       updateSkinPose(fit, pose, skin, bulge);
       const inside = new InsideTest(skin.positions, fit.triangles);
       for (const name of [...joints, 'lwrist', 'rwrist', 'thorax']) {
@@ -199,7 +217,7 @@ describe('skin muscle bulge', () => {
   });
 
   it('binds deterministically, to the superficial muscles, and rests where the plain skin rests', () => {
-    const again = skinBulgeAtRest(fit, restRings, muscles.system.elements.length);
+    const again = skinBulgeAtRest(fit, restFrame, muscles.system.elements.length);
     expect(again.slots).toEqual(bulge.slots);
     expect(again.weights).toEqual(bulge.weights);
     // The skin area following each muscle: the superficial ones get tens to hundreds of cm^2, deep
@@ -212,13 +230,16 @@ describe('skin muscle bulge', () => {
         if (bulge.slots[i] === s) sum += bulge.weights[i] * vertexArea[Math.floor(i / BULGE_INFLUENCES)];
       return s < 0 ? 0 : sum;
     };
-    // (Measured: biceps long head 27 cm^2, the deltoid's three parts 149 (they lie edge to edge as one
-    // sheet: the middle one alone 10, 17 when the parts were separate tubes), triceps long head 107,
-    // gastrocnemius 124, vastus lateralis 209.)
+    // (Measured: biceps long head 63 cm^2, the deltoid's three parts 215 (they lie edge to edge as one
+    // sheet: the middle one alone 21, 17 when the parts were separate tubes), triceps long head 147,
+    // gastrocnemius 264, vastus lateralis 91; vastus intermedius 12, subscapularis 1. The vastus
+    // intermedius had 2.5 while the bellies on their bones were flattened at their own size: at rest,
+    // near its shortest, it now has the thickness of its longest length's shape grown with it,
+    // bone-contact.ts, and its rest surface, which binds the skin, lies nearer the skin.)
     for (const name of ['BIClong_r', 'TRIlong_r', 'vaslat_l', 'gasmed_r'])
       expect(area(name), name).toBeGreaterThan(15e-4);
     expect(area('DELT1_r') + area('DELT2_r') + area('DELT3_r'), 'deltoid').toBeGreaterThan(15e-4);
-    for (const name of ['vasint_r', 'SUBSC_r']) expect(area(name), name).toBeLessThan(5e-4);
+    for (const name of ['vasint_r', 'SUBSC_r']) expect(area(name), name).toBeLessThan(15e-4);
     let sum = 0;
     for (let i = 0; i < bulge.weights.length; i += BULGE_INFLUENCES) {
       let w = 0;
@@ -228,7 +249,7 @@ describe('skin muscle bulge', () => {
     }
     expect(sum / fit.vertexCount).toBeGreaterThan(0.25);
     // At rest the muscles are as bound: nothing moves.
-    setBulge(bulge, restRings);
+    setBulge(bulge, restFrame.metrics);
     const a = updateSkinPose(fit, rest, createSkinPose(fit), bulge).positions;
     const b = updateSkinPose(fit, rest, createSkinPose(fit)).positions;
     let worst = 0;
@@ -236,6 +257,6 @@ describe('skin muscle bulge', () => {
     expect(worst).toBeLessThan(1e-6);
     // No muscle within reach: an empty binding.
     const far = new Float32Array(3 * fit.vertexCount).fill(100);
-    expect(bindSkinBulge(fit, far, restRings, muscles.system.elements.length).muscles).toHaveLength(0);
+    expect(bindSkinBulge(fit, far, restFrame, muscles.system.elements.length).muscles).toHaveLength(0);
   });
 });

@@ -96,8 +96,9 @@ describe('sinew skin', () => {
       return sectionAround(pose, skeleton.indexOf('rhumerus'), 0.45, v, f);
     };
     // The elbow flexed to 124 degrees: the biceps lifts the skin over it by what its belly swelled
-    // since the rest pose (measured 1.5 mm).
-    expect(section('on.obj').anterior - section('off.obj').anterior).toBeGreaterThan(0.001);
+    // since the rest pose (measured 0.7 mm with the bellies on the bones, as the app has them; 1.5 mm
+    // when the CLI drew them round, through the bones).
+    expect(section('on.obj').anterior - section('off.obj').anterior).toBeGreaterThan(0.0005);
     const rest = JSON.parse((await run(['skin', asf])).out) as SkinJson;
     expect(rest.bulge.largestPush).toBe(0);
   });

@@ -9,8 +9,15 @@ import { describe, expect, it } from 'vitest';
 
 import { computePose, createPose, restPose } from '../../src/kinematics/index.ts';
 import { boundFit, skinBindingFor, skinFitFor, type SkinMuscleSource } from '../../src/render/skin-layer.ts';
-import { createSkinMuscles, decodeSkinAsset, NEUTRAL_SHAPE, setBulge, setSkinVolume } from '../../src/skin/index.ts';
-import { bodyModel, loadMotion, muscleSubject } from './muscle-subject.ts';
+import {
+  createSkinMuscles,
+  decodeSkinAsset,
+  keepFrame,
+  NEUTRAL_SHAPE,
+  setBulge,
+  setSkinVolume,
+} from '../../src/skin/index.ts';
+import { bodyModel, boneAsset, loadMotion, muscleSubject } from './muscle-subject.ts';
 
 const asset = decodeSkinAsset(readFileSync('public/anatomy/sinew-skin.bin'));
 const { skeleton, place } = muscleSubject('60', '60.asf');
@@ -31,11 +38,11 @@ describe('skin layer binding', () => {
     expect(await skinBindingFor(fit, null)).toBe(alone);
 
     // Another muscle source is another binding, with a bulge.
-    const chain = createSkinMuscles(skeleton, bodyModel())!;
+    const chain = createSkinMuscles(skeleton, bodyModel(), boneAsset())!;
     const source: SkinMuscleSource = {
       system: chain.system,
       place: (pose, out) => void place(pose, out),
-      restRings: Float32Array.from(chain.evaluate(rest).rings),
+      rest: keepFrame(chain.evaluate(rest)),
     };
     const withMuscles = await skinBindingFor(fit, source);
     expect(withMuscles.bulge?.muscles.length).toBeGreaterThan(200);
@@ -49,7 +56,7 @@ describe('skin layer binding', () => {
     const motion = loadMotion('60', '60.asf', '60_01.amc');
     computePose(skeleton, motion, 1686, pose);
     setSkinVolume(a.fit.volume, pose);
-    setBulge(a.bulge!, chain.evaluate(pose).rings);
+    setBulge(a.bulge!, chain.evaluate(pose).metrics);
     expect(Math.max(...a.fit.volume.values.map(Math.abs))).toBeGreaterThan(0);
     expect(Math.max(...a.bulge!.values.map(Math.abs))).toBeGreaterThan(0);
     expect(Math.max(...b.fit.volume.values.map(Math.abs))).toBe(0);

@@ -2,7 +2,6 @@
 // an ASF (src/anatomy/body-fit.ts), posed at one frame (the rest pose without a motion).
 
 import { readFile } from 'node:fs/promises';
-import { fileURLToPath } from 'node:url';
 
 import { decodeAnatomyAsset } from '../../anatomy/asset.ts';
 import { bodyAsfBone, fitBodies } from '../../anatomy/body-fit.ts';
@@ -12,12 +11,10 @@ import { bodyPoint } from '../../anatomy/model-fk.ts';
 import type { BonesHeader } from '../../anatomy/types.ts';
 import { parseAmc, parseAsf } from '../../formats/index.ts';
 import { buildSkeleton, computePose, createPose, restPose, type Units } from '../../kinematics/index.ts';
+import { BODY_MODEL_FILE as MODEL, BONES_FILE as BONES } from '../anatomy-files.ts';
 import { frameIndex, readClipPaths, readFrameOption, readUnits } from '../args.ts';
 import { type CliCommand, parseArgs } from '../command.ts';
 import { vec3 as vec } from '../output.ts';
-
-const BONES = fileURLToPath(new URL('../../../public/anatomy/myosuite-bones.bin', import.meta.url));
-const MODEL = fileURLToPath(new URL('../../../public/anatomy/myofullbody.json', import.meta.url));
 
 const usage = `usage: sinew fit SKELETON.asf [MOTION.amc --frame N] [--units meters|file|inches]
 

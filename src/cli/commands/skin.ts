@@ -4,10 +4,11 @@
 // (src/skin/volume.ts), lifted by the muscles' bulge (src/skin/bulge.ts) as in the app.
 
 import { readFile, writeFile } from 'node:fs/promises';
-import { fileURLToPath } from 'node:url';
 
+import { decodeAnatomyAsset } from '../../anatomy/asset.ts';
 import { loadBodyModel } from '../../anatomy/body-model-io.ts';
 import { closedMeshVolume } from '../../anatomy/closed-mesh.ts';
+import type { BonesHeader } from '../../anatomy/types.ts';
 import { parseAmc, parseAsf } from '../../formats/index.ts';
 import { buildSkeleton, computePose, createPose, type Pose, restPose, type Units } from '../../kinematics/index.ts';
 import {
@@ -27,12 +28,10 @@ import {
   updateSkinPose,
   vertexPush,
 } from '../../skin/index.ts';
+import { BODY_MODEL_FILE as BODY_MODEL, BONES_FILE as BONES, SKIN_FILE as ASSET } from '../anatomy-files.ts';
 import { frameIndex, readClipPaths, readFrameOption, readUnits } from '../args.ts';
 import { type CliCommand, parseArgs, UsageError } from '../command.ts';
 import { formatFloat32, vec3 as vec } from '../output.ts';
-
-const ASSET = fileURLToPath(new URL('../../../public/anatomy/sinew-skin.bin', import.meta.url));
-const BODY_MODEL = fileURLToPath(new URL('../../../public/anatomy/myofullbody.json', import.meta.url));
 
 const usage = `usage: sinew skin SKELETON.asf [MOTION.amc --frame N] [--units meters|file|inches] [--obj FILE]
                   [--gender G] [--muscle M] [--weight W] [--no-bulge]
@@ -40,7 +39,8 @@ const usage = `usage: sinew skin SKELETON.asf [MOTION.amc --frame N] [--units me
 Fits the MakeHuman body (public/anatomy/sinew-skin.bin) to the skeleton, poses it by dual-quaternion
 skinning at the rest pose or frame N (0-based; negative counts from the end), corrected to keep its
 rest volume (src/skin/volume.ts), lifts it over the
-muscles' bellies (public/anatomy/myofullbody.json's muscles at that frame) and prints
+muscles' bellies (public/anatomy/myofullbody.json's muscles at that frame, lying on the bones of
+public/anatomy/myosuite-bones.bin as in the app) and prints
   { "vertices", "triangles", "volume", "restVolume", "bindVolume", "shape",
     "bulge": { "muscles", "largestPush" }, "joints": { "<asfBone>": [x,y,z] } }
 in the same units and axes as \`sinew pose\` (default metres; volumes in cubic units). restVolume: at
@@ -78,13 +78,18 @@ export function skinObj(positions: ArrayLike<number>, triangles: ArrayLike<numbe
   return lines.join('\n') + '\n';
 }
 
-/** The skin's bulge at a pose (metres), from the body model's muscles; null for a skeleton they do not fit. */
+/**
+ * The skin's bulge at a pose (metres), from the body model's muscles lying on the shipped bones (as
+ * the app's skin follows them); null for a skeleton they do not fit.
+ */
 async function bulgeAt(fit: SkinFit, metres: Pose): Promise<SkinBulge | null> {
-  const muscles = createSkinMuscles(fit.skeleton, loadBodyModel(await readFile(BODY_MODEL, 'utf8'), BODY_MODEL));
+  const [modelText, bonesBytes] = await Promise.all([readFile(BODY_MODEL, 'utf8'), readFile(BONES)]);
+  const bones = decodeAnatomyAsset<BonesHeader>(bonesBytes, BONES);
+  const muscles = createSkinMuscles(fit.skeleton, loadBodyModel(modelText, BODY_MODEL), bones);
   if (!muscles) return null;
   const rest = muscles.evaluate(restPose(fit.skeleton, createPose(fit.skeleton, 'meters')));
-  const bulge = skinBulgeAtRest(fit, rest.rings, muscles.system.elements.length);
-  setBulge(bulge, muscles.evaluate(metres).rings);
+  const bulge = skinBulgeAtRest(fit, rest, muscles.system.elements.length);
+  setBulge(bulge, muscles.evaluate(metres).metrics);
   return bulge;
 }
 

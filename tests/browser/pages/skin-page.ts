@@ -80,7 +80,7 @@ async function compareGpuCpu(frame: number): Promise<SkinCompare> {
   layer.update(pose);
   const world = new Float32Array(muscles.system.inputLength);
   muscles.place(pose, world);
-  layer.showMuscles(createMuscleEvaluator(muscles.system).evaluate(world, createMuscleFrame(muscles.system)).rings);
+  layer.showMuscles(createMuscleEvaluator(muscles.system).evaluate(world, createMuscleFrame(muscles.system)).metrics);
   // Depth as grey (the camera's near and far planes bracket the figure: 8 bits ~ 8 mm).
   const gpuMaterial = new MeshDepthMaterial();
   injectSkinning(gpuMaterial, skeleton.boneCount, layer.uniforms, false);
@@ -166,8 +166,8 @@ export interface SkinBulgeSeen {
 const seen: SkinBulgeSeen = { frames: {}, largest: {} };
 (window as unknown as { skinBulge: SkinBulgeSeen }).skinBulge = seen;
 const showMuscles = SkinLayer.prototype.showMuscles;
-SkinLayer.prototype.showMuscles = function (this: SkinLayer, rings: Float32Array) {
-  showMuscles.call(this, rings);
+SkinLayer.prototype.showMuscles = function (this: SkinLayer, metrics: Float32Array) {
+  showMuscles.call(this, metrics);
   let largest = 0;
   for (const v of this.uniforms.muscleBulge.value) largest = Math.max(largest, Math.abs(v));
   seen.frames[this.look] = (seen.frames[this.look] ?? 0) + 1;
