@@ -33,7 +33,7 @@ import type { BodyModel, BodyPose } from '../anatomy/body-model.ts';
 import { createBodyPose, sharedBodyPose } from '../anatomy/body-pose.ts';
 import type { BonesHeader } from '../anatomy/types.ts';
 import type { Pose, Skeleton } from '../kinematics/types.ts';
-import { bodyModelAssets, fetchOnce } from './assets.ts';
+import { bodyModelAssets, DEFAULT_BODY_MODEL_URL, DEFAULT_BONES_URL, fetchOnce } from './assets.ts';
 import {
   type FigureLayer,
   type FigureLayerContext,
@@ -44,14 +44,6 @@ import {
 import { sticksLayer } from './sticks-layer.ts';
 
 export const ANATOMY_LAYER_ID = 'anatomy-bones';
-/**
- * Served from public/anatomy/. Resolved against this module, not the page: Vite rewrites the
- * public path relative to the built chunk, so the app under any base path, embed.html and
- * dist/sinew-player.js imported by a page elsewhere all find them next to themselves.
- */
-export const DEFAULT_BONES_URL = new URL('/anatomy/myosuite-bones.bin', import.meta.url).href;
-export const DEFAULT_BODY_MODEL_URL = new URL('/anatomy/myofullbody.json', import.meta.url).href;
-
 /** Bone colour (sRGB): ivory, a little warm. */
 export const BONE_COLOR = '#e8dcc2';
 const BONE_SHEEN = '#f3d9c4';

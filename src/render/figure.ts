@@ -99,7 +99,14 @@ export class FigureView {
   setLayers(ids: readonly string[]): void {
     this.activeIds = ids;
     for (const [id, slot] of this.slots) {
-      if (slot.layer) slot.layer.object.visible = ids.includes(id);
+      const layer = slot.layer;
+      if (!layer) continue;
+      const shown = ids.includes(id);
+      const wasHidden = !layer.object.visible;
+      layer.object.visible = shown;
+      // A hidden layer was not told of the poses since (update() runs only while visible): without
+      // this it would show, and pick against, the pose it last saw until the figure moves again.
+      if (shown && wasHidden && this.lastPose) layer.update(this.lastPose);
     }
     for (const id of ids) this.ensureLayer(id);
     this.notifySettled();

@@ -10,20 +10,17 @@ import type { BodyFit } from '../anatomy/body-fit.ts';
 import type { BodyModel } from '../anatomy/body-model.ts';
 import { sharedBodyPose } from '../anatomy/body-pose.ts';
 import type { BonesHeader } from '../anatomy/types.ts';
-import type { Skeleton } from '../kinematics/types.ts';
+import type { Pose, Skeleton } from '../kinematics/types.ts';
 import { boneFieldOfAsync } from '../muscles/bone-field.ts';
-import { createMuscleSystem } from '../muscles/muscle-system.ts';
+import { createMuscleSystem, type MuscleSystem } from '../muscles/muscle-system.ts';
 import type { MuscleClientOptions } from '../workers/muscle-client.ts';
 import { ANATOMY_LAYER_ID, bodyFitFor as anatomyBodyFitFor, loadBonesAsset } from './anatomy-layer.ts';
-import { bodyModelAssets } from './assets.ts';
+import { bodyModelAssets, DEFAULT_BODY_MODEL_URL } from './assets.ts';
 import { type FigureLayerContext, type LayerKind, registerLayer, registerViewMode } from './layers.ts';
 import type { MuscleColorMode } from './muscle-colors.ts';
 import { type BodyPlacer, MuscleLayer, type MuscleLayerOptions } from './muscle-layer.ts';
 
 export const MUSCLE_LAYER_ID = 'muscles';
-
-/** The MyoSuite body model Sinew ships (npm run build:anatomy), next to the app's files. */
-export const DEFAULT_BODY_MODEL_URL = new URL('/anatomy/myofullbody.json', import.meta.url).href;
 
 export interface MuscleLayerKindOptions {
   /** URL of the body model (default DEFAULT_BODY_MODEL_URL). */
@@ -109,16 +106,42 @@ function slicedPause(): () => Promise<void> {
   };
 }
 
+/** The systems built: per body fit, rest pose and bones asset (NO_BONES: without), a figure's one. */
+const systems = new WeakMap<BodyFit, WeakMap<Pose, WeakMap<object, Promise<MuscleSystem>>>>();
+const NO_BONES = {};
+
 /**
  * The system of a fitted figure, sized by its rest body pose; with the bones, its bellies lie on them.
- * The bones' field (0.6 to 1 s of work once per page) is built a few bodies per task, so the page never
- * freezes for it (its longest step, the torso, about 0.16 s on the 2-core test machine).
+ * Built once per figure (fit, rest pose and bones) and shared by the muscle and skin layers (neither
+ * changes nor frees it; it goes with the figure's rest pose). The bones' field (0.6 to 1 s of work
+ * once per page) is built a few bodies per task, so the page never freezes for it (its longest step,
+ * the torso, about 0.16 s on the 2-core test machine).
  */
-export async function muscleSystemFor(
+export function muscleSystemFor(
   fit: BodyFit,
-  rest: FigureLayerContext['rest'],
+  rest: Pose,
   bones?: AnatomyAsset<BonesHeader> | null,
-): Promise<ReturnType<typeof createMuscleSystem>> {
+): Promise<MuscleSystem> {
+  let byRest = systems.get(fit);
+  if (!byRest) systems.set(fit, (byRest = new WeakMap()));
+  let byBones = byRest.get(rest);
+  if (!byBones) byRest.set(rest, (byBones = new WeakMap()));
+  const key = bones ?? NO_BONES;
+  let system = byBones.get(key);
+  if (!system) {
+    system = buildMuscleSystem(fit, rest, bones);
+    byBones.set(key, system);
+    // A failed build is not kept: the next layer tries again.
+    system.catch(() => byBones.delete(key));
+  }
+  return system;
+}
+
+async function buildMuscleSystem(
+  fit: BodyFit,
+  rest: Pose,
+  bones: AnatomyAsset<BonesHeader> | null | undefined,
+): Promise<MuscleSystem> {
   const field = bones ? await boneFieldOfAsync(fit.model, bones, slicedPause()) : undefined;
   return createMuscleSystem(fit.model, sharedBodyPose(fit, rest).scales, field);
 }

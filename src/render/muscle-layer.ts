@@ -84,6 +84,11 @@ export interface MuscleFilter {
   only?: (name: string) => boolean;
 }
 
+/**
+ * The tag of the rest frame the layer asks for when it is built: no clip time is -Infinity, and as a
+ * non-finite time it gives no velocity (updateVelocity).
+ */
+const REST_TAG = Number.NEGATIVE_INFINITY;
 /** Velocities between results further apart than this (s) or going back in time are not computed. */
 const MAX_VELOCITY_DT = 0.25;
 /** Highlight strength (texel alpha) of the hovered / picked muscle and of the other selected ones. */
@@ -111,6 +116,8 @@ export class MuscleLayer implements FigureLayer {
   private picked = -1;
   private readonly nameToElement = new Map<string, number>();
   private frameCount = 0;
+  /** update() has asked for a pose: the rest frame, if it comes later, is not shown. */
+  private posed = false;
   private disposed = false;
   private readonly hit: TubeHit = { muscle: -1, distance: 0, ring: 0, tendon: false };
   private readonly toLocal = new Matrix4();
@@ -152,12 +159,13 @@ export class MuscleLayer implements FigureLayer {
     this.client.onframe = (frame, _id, tag) => this.attach(frame, tag);
     const restWorld = new Float32Array(this.system.inputLength);
     options.place(options.rest, restWorld);
-    this.client.generate(restWorld, Number.NaN);
+    this.client.generate(restWorld, REST_TAG);
   }
 
   /** Places the bodies for `pose` and asks for the muscles; never waits for the worker. */
   update(pose: Pose, timeSeconds?: number): void {
     if (this.disposed) return;
+    this.posed = true;
     this.place(pose, this.world);
     const time =
       timeSeconds ??
@@ -185,7 +193,10 @@ export class MuscleLayer implements FigureLayer {
     return this.mode;
   }
 
-  /** Frames shown so far (the rest frame included). */
+  /**
+   * Frames finished so far, the rest frame included (also when it came after a pose was asked for
+   * and so was not shown): above 1 once a frame of a pose has landed.
+   */
   get framesShown(): number {
     return this.frameCount;
   }
@@ -337,15 +348,20 @@ export class MuscleLayer implements FigureLayer {
     this.tubes.dispose();
   }
 
-  /** A finished frame: its rings become the texture's data (no copy), state colours follow. */
+  /**
+   * A finished frame: its rings become the texture's data (no copy), state colours follow. The rest
+   * frame is dropped once a pose was asked for: the rest pose stands at the figure's origin, not where
+   * the bones are, so showing it would draw (and let a click pick) muscles the next frame moves away.
+   */
   attach(frame: MuscleFrame, time: number): void {
     if (this.disposed) return;
+    this.frameCount++;
+    if (time === REST_TAG && this.posed) return;
     this.shown = frame;
     this.tubes.setRings(frame.rings);
     this.updateVelocity(frame.metrics, time);
     this.recolor(frame.metrics);
     this.tubes.object.visible = true;
-    this.frameCount++;
   }
 
   private updateVelocity(metrics: Float32Array, time: number): void {

@@ -367,6 +367,21 @@ export async function waitForPlayer(page: Page, count?: number, timeout = 30_000
   );
 }
 
+/**
+ * Wait until figure 0's muscles of the player with id `id` (default: the first player) show the pose
+ * on screen: a frame of a pose has landed (framesShown counts the rest frame too) and none is in flight.
+ */
+export async function waitForMuscles(page: Page, id?: string, timeout = 60_000): Promise<void> {
+  await page.waitForFunction(
+    (id) => {
+      const l = sinewPlayer(id ?? undefined).muscleLayer(0);
+      return !!l && l.framesShown > 1 && !l.client.running;
+    },
+    id ?? null,
+    { timeout },
+  );
+}
+
 /** Pause the player and show media time `seconds`, drawn (so pixels and projections agree). */
 export async function pauseAt(page: Page, seconds: number): Promise<void> {
   await page.evaluate((t) => {

@@ -8,7 +8,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 
 import type { PlayerApi } from '../../scripts/render-api-docs.ts';
-import { REPO_ROOT, useBrowserApp } from './harness.ts';
+import { REPO_ROOT, useBrowserApp, waitForMuscles } from './harness.ts';
 
 const api = JSON.parse(readFileSync(join(REPO_ROOT, 'docs/player-api.json'), 'utf8')) as PlayerApi;
 const app = useBrowserApp();
@@ -162,6 +162,10 @@ describe('<sinew-player> fires every event of docs/player-api.json', () => {
       p.plot = [{ figure: 0, name: 'recfem_r' }];
       p.muscleTrack(0);
     });
+    // Look for a muscle once the paused pose's frame is on screen: the worker may answer seconds late
+    // on a loaded machine, and a point found on any earlier frame (once, the rest pose's: see
+    // repro/muscle-pick-rest-frame.test.ts) may be empty space on it, so every click there misses.
+    await waitForMuscles(s.page, 'p');
     const muscle = await s.page.waitForFunction(
       () => {
         const p = sinewPlayer('p');

@@ -188,12 +188,32 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
     s.expectClean();
   });
 
-  it('toBlob gives a PNG of the frame on screen, the size of the view', async () => {
-    const s = await openWidgetPage(`<sinew-player id="a" ${WALK} time="1" camera="side"></sinew-player>`);
+  it('toBlob gives a PNG of the frame on screen, the size of the view, once its bones have loaded', async () => {
+    const s = await openWidgetPage(`<sinew-player id="a" ${WALK} view="sticks" time="1" camera="side"></sinew-player>`);
     await waitLoaded(s, 'a');
+    // Hold the bone meshes' download, switch to the skeleton view and ask for a picture at once.
+    let release = () => {};
+    const held = new Promise<void>((resolve) => (release = resolve));
+    let asked = false;
+    await s.context.route('**/anatomy/myosuite-bones.bin', async (route) => {
+      asked = true;
+      await held;
+      await route.continue();
+    });
+    type Window2 = { __blob: Promise<Blob>; __blobDone: boolean };
+    await s.page.evaluate(() => {
+      const w = window as unknown as Window2;
+      const p = sinewPlayer('a');
+      p.view = 'skeleton';
+      w.__blobDone = false;
+      w.__blob = p.toBlob().finally(() => (w.__blobDone = true));
+    });
+    await expect.poll(() => asked, { timeout: 30_000 }).toBe(true);
+    expect(await s.page.evaluate(() => (window as unknown as Window2).__blobDone)).toBe(false);
+    release();
     const shot = await s.page.evaluate(async () => {
       const p = sinewPlayer('a');
-      const blob = await p.toBlob();
+      const blob = await (window as unknown as Window2).__blob;
       const head = Array.from(new Uint8Array(await blob.slice(0, 8).arrayBuffer()));
       const bitmap = await createImageBitmap(blob);
       const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);

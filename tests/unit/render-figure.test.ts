@@ -117,7 +117,13 @@ describe('FigureView', () => {
     computePoseAtTime(skeleton, amc, 1, pose);
     view.setPose(pose);
     expect(log).toHaveLength(1); // hidden layers are not updated
+    view.setLayers(['sticks', 'test-async']);
+    // Shown again: posed at once with the pose it missed, not left on the one it saw last.
+    expect(log).toEqual([log[0], `update ${pose.starts[1].toFixed(3)}`]);
+    expect(log[1]).not.toBe(log[0]);
+    view.setLayers(['sticks', 'test-async']);
+    expect(log).toHaveLength(2); // already shown: the next setPose poses it
     view.dispose();
-    expect(log).toEqual([log[0], 'dispose 0']);
+    expect(log).toEqual([log[0], log[1], 'dispose 0']);
   });
 });

@@ -5,8 +5,9 @@ import { afterEach, describe, expect, it } from 'vitest';
 
 import { computePose, createPose } from '../../src/kinematics/index.ts';
 import { createMuscleEvaluator, createMuscleFrame, type MuscleFrame } from '../../src/muscles/evaluate.ts';
-import { MuscleClient, type MuscleWorkerLike } from '../../src/workers/muscle-client.ts';
+import { MuscleClient } from '../../src/workers/muscle-client.ts';
 import { createMuscleWorkerHandler, type MuscleReply, type MuscleRequest } from '../../src/workers/muscle-protocol.ts';
+import { type ChannelWorker, channelWorker } from './channel-worker.ts';
 import { loadMotion, muscleSubject } from './muscle-subject.ts';
 
 // Five frames of the punch clip (02_05) on subject 02: the body pose's matrices are the input.
@@ -23,50 +24,16 @@ function direct(world: Float32Array, measureVolume = false): MuscleFrame {
   return createMuscleEvaluator(system).evaluate(world, createMuscleFrame(system), { measureVolume });
 }
 
-interface FakeWorker extends MuscleWorkerLike {
-  /** Fires the worker's error event (a crash). */
-  crash(): void;
-  /** Stop answering (a hang). */
-  hang(): void;
-  posted: number;
-}
+type FakeWorker = ChannelWorker<MuscleRequest, MuscleReply>;
 
 const open: FakeWorker[] = [];
 afterEach(() => {
   for (const w of open.splice(0)) w.terminate();
 });
 
-/** A Worker stand-in: a MessageChannel whose far end runs the worker's message handler. */
-function channelWorker(): FakeWorker {
-  const { port1, port2 } = new MessageChannel();
-  let hung = false;
-  const handle = createMuscleWorkerHandler((m, t) => {
-    if (!hung) port2.postMessage(m, t);
-  });
-  port2.onmessage = (ev: MessageEvent<MuscleRequest>) => handle(ev.data);
-  const target = new EventTarget();
-  port1.onmessage = (ev: MessageEvent<MuscleReply>) =>
-    target.dispatchEvent(new MessageEvent('message', { data: ev.data }));
-  const w: FakeWorker = {
-    posted: 0,
-    postMessage(m: MuscleRequest, t: Transferable[]) {
-      w.posted++;
-      port1.postMessage(m, t);
-    },
-    addEventListener(type: string, fn: (e: never) => void) {
-      target.addEventListener(type, fn as EventListener);
-    },
-    terminate() {
-      port1.close();
-      port2.close();
-    },
-    crash() {
-      target.dispatchEvent(new Event('error'));
-    },
-    hang() {
-      hung = true;
-    },
-  };
+/** A Worker stand-in running the muscle worker's own handler (channel-worker.ts), closed after the test. */
+function muscleWorker(): FakeWorker {
+  const w = channelWorker<MuscleRequest, MuscleReply>(createMuscleWorkerHandler);
   open.push(w);
   return w;
 }
@@ -103,7 +70,7 @@ describe('muscle client, main-thread path', () => {
 
 describe('muscle client, worker path (MessageChannel running the worker handler)', () => {
   it('gives results identical to the main thread, with buffers transferred out and re-attached', async () => {
-    const worker = channelWorker();
+    const worker = muscleWorker();
     const client = new MuscleClient(system, { worker: () => worker, measureVolume: true });
     expect(client.mode).toBe('worker');
     const buffers = new Set<ArrayBufferLike>();
@@ -128,7 +95,7 @@ describe('muscle client, worker path (MessageChannel running the worker handler)
   });
 
   it('never blocks: while a frame is in flight, newer requests queue and only the newest is computed', async () => {
-    const worker = channelWorker();
+    const worker = muscleWorker();
     const client = new MuscleClient(system, { worker: () => worker });
     const ids: number[] = [];
     client.onframe = (_f, id) => ids.push(id);
@@ -148,7 +115,7 @@ describe('muscle client, worker path (MessageChannel running the worker handler)
     const reasons: string[] = [];
     const client = new MuscleClient(system, {
       worker: () => {
-        const w = channelWorker();
+        const w = muscleWorker();
         started.push(w);
         return w;
       },
@@ -173,7 +140,7 @@ describe('muscle client, worker path (MessageChannel running the worker handler)
   });
 
   it('continues on the main thread when the worker dies mid-frame and no restart is allowed', async () => {
-    const worker = channelWorker();
+    const worker = muscleWorker();
     const reasons: string[] = [];
     const client = new MuscleClient(system, { worker: () => worker, restarts: 0, onFallback: (r) => reasons.push(r) });
     await client.generateAsync(poses[0]);
@@ -188,7 +155,7 @@ describe('muscle client, worker path (MessageChannel running the worker handler)
   });
 
   it('treats a worker that stops answering as dead', async () => {
-    const worker = channelWorker();
+    const worker = muscleWorker();
     const reasons: string[] = [];
     const client = new MuscleClient(system, {
       worker: () => worker,

@@ -7,7 +7,9 @@
 //   errors    a failed load shows a compact message over the view (plain text, never HTML), unless
 //             the page handles the `error` event and calls preventDefault(); the next successful
 //             load clears it
-//   toBlob()  PNG (or `type`) of the current frame at the view's size
+//   toBlob()  PNG (or `type`) of the current frame at the view's size, once the view's layers are
+//             built (a skeleton view asked for right after load waits for its bone meshes, as a
+//             recording does, rather than giving a picture without them)
 
 import type { SinewErrorDetail } from '../clip.ts';
 import type { PlayerConstructor, SinewPlayerBase } from '../player-base.ts';
@@ -21,7 +23,7 @@ export const DEFAULT_ALT = 'Motion capture player';
 export interface WidgetFaceApi {
   alt: string;
   poster: string;
-  /** The current frame as an image (default PNG), at the view's size in device pixels. */
+  /** The current frame as an image (default PNG), at the view's size in device pixels, once the view's layers are built. */
   toBlob(type?: string, quality?: number): Promise<Blob>;
 }
 
@@ -39,6 +41,7 @@ const faceStyles = /* css */ `
 }
 `;
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function WidgetFaceFeature<T extends PlayerConstructor<Needs>>(Base: T) {
   abstract class WidgetFace extends Base implements WidgetFaceApi {
     static override get observedAttributes(): string[] {
@@ -83,6 +86,7 @@ export function WidgetFaceFeature<T extends PlayerConstructor<Needs>>(Base: T) {
     }
 
     async toBlob(type = 'image/png', quality?: number): Promise<Blob> {
+      await this.whenViewSettled();
       // Read back from WebGL right after drawing (capturePixels renders first), then encode in 2D:
       // canvas.toBlob on the WebGL canvas itself would see an empty buffer once the frame was shown.
       const shot = this.capturePixels();
