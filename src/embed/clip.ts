@@ -7,7 +7,7 @@ import { excerpt, FRAME_RATE_RANGE, isFrameRate, MAX_FILE_BYTES, MAX_FRAMES } fr
 import type { AmcData, AsfData } from '../formats/types.ts';
 import { buildSkeleton } from '../kinematics/index.ts';
 import type { Skeleton } from '../kinematics/types.ts';
-import { type ClipFileKind, fetchClipText, isClipFetchError } from '../share/fetch-clip.ts';
+import { type ClipFileKind, fetchClipText, isClipFetchError, readClipPair } from '../share/fetch-clip.ts';
 
 /** File text with a name (for messages), a File/Blob, or a URL (string without a line break, or URL). */
 export type SourceInput = string | URL | Blob | { name?: string; text: string };
@@ -227,19 +227,20 @@ export async function loadClip(
   if (!input || typeof input !== 'object' || input.asf == null || input.amc == null) {
     throw loadError('input', 'bad-input', '', 'load() needs both a skeleton (asf) and a motion (amc)');
   }
-  const asfRead = readSource(input.asf, 'asf', signal, onProgress && ((l, t) => onProgress('asf', l, t)));
+  const read = (source: SourceInput, kind: ClipFileKind, signal?: AbortSignal): Promise<NamedText> =>
+    readSource(source, kind, signal, onProgress && ((l, t) => onProgress(kind, l, t)));
   const amcInput = input.amc;
   if (isDecodedMotion(amcInput)) {
-    const asfSource = await asfRead;
+    const asfSource = await read(input.asf, 'asf', signal);
     const { asf, skeleton } = parseSkeleton(asfSource);
     const amc = checkDecodedMotion(asf, amcInput);
     const amcFile = amcInput.name ?? amc.fileName;
     return { asf, amc, skeleton, asfFile: asfSource.name, amcFile, asfText: asfSource.text };
   }
-  const [asfSource, amcSource] = await Promise.all([
-    asfRead,
-    readSource(amcInput, 'amc', signal, onProgress && ((l, t) => onProgress('amc', l, t))),
-  ]);
+  const { asf: asfSource, amc: amcSource } = await readClipPair(
+    (kind, inner) => read(kind === 'asf' ? input.asf : amcInput, kind, inner),
+    signal,
+  );
   const { asf, skeleton } = parseSkeleton(asfSource);
   const frameRate = input.frameRate ?? DEFAULT_FRAME_RATE;
   if (!isFrameRate(frameRate)) {

@@ -4,6 +4,7 @@
 // into the page as HTML. `fetch` is injected so the failure paths are testable in Node.
 
 import { FETCH_STALL_MS, MAX_FILE_BYTES } from '../formats/limits.ts';
+import { readWithin, STALLED } from '../formats/read-within.ts';
 
 export type ClipFileKind = 'asf' | 'amc';
 
@@ -24,7 +25,7 @@ export type ClipFetchErrorKind =
   | 'not-amc'
   /** Over the size limit (by Content-Length or while streaming). */
   | 'too-large'
-  /** No bytes arrived for FETCH_STALL_MS after the headers. */
+  /** No reply for FETCH_STALL_MS, or no body bytes for as long after it. */
   | 'stalled'
   | 'aborted';
 
@@ -64,7 +65,7 @@ export interface FetchClipOptions {
   signal?: AbortSignal;
   onProgress?: (progress: FetchProgress) => void;
   maxBytes?: number;
-  /** Cancel when no body bytes arrive for this long, ms (default FETCH_STALL_MS). */
+  /** Cancel when no reply, or no body bytes, arrive for this long, ms (default FETCH_STALL_MS). */
   stallMs?: number;
   /** Origin of the page, to tell a CORS refusal from a network failure. Defaults to location.origin. */
   pageOrigin?: string;
@@ -79,24 +80,6 @@ export interface FetchedClipFile {
 
 function formatBytes(n: number): string {
   return n >= 1024 * 1024 ? `${(n / (1024 * 1024)).toFixed(1)} MB` : `${Math.ceil(n / 1024)} KB`;
-}
-
-const STALLED = Symbol('stalled');
-
-/** The next chunk, or STALLED when none arrives within `ms` (the timer restarts for every chunk). */
-async function readWithin(
-  reader: ReadableStreamDefaultReader<Uint8Array>,
-  ms: number,
-): Promise<ReadableStreamReadResult<Uint8Array> | typeof STALLED> {
-  let timer: ReturnType<typeof setTimeout> | undefined;
-  const stall = new Promise<typeof STALLED>((resolve) => {
-    timer = setTimeout(() => resolve(STALLED), ms);
-  });
-  try {
-    return await Promise.race([reader.read(), stall]);
-  } finally {
-    clearTimeout(timer);
-  }
 }
 
 function isAbort(e: unknown, signal: AbortSignal | undefined): boolean {
@@ -210,10 +193,27 @@ function httpUrl({ url, label, fail }: FetchJob): URL {
 async function request({ url, label, options, fail }: FetchJob, parsed: URL): Promise<Response> {
   const fetchImpl = options.fetch ?? globalThis.fetch.bind(globalThis);
   const signal = options.signal;
+  const stallMs = options.stallMs ?? FETCH_STALL_MS;
+  // The reply is bounded like the body: a server that takes the request and never answers is given up on.
+  const unanswered = new AbortController();
+  const timer = setTimeout(() => unanswered.abort(), stallMs);
   try {
     // No cookies: a public file needs none, and `Access-Control-Allow-Origin: *` only works without them.
-    return await fetchImpl(parsed.href, { signal, credentials: 'omit', mode: 'cors', redirect: 'follow' });
+    return await fetchImpl(parsed.href, {
+      signal: signal ? AbortSignal.any([signal, unanswered.signal]) : unanswered.signal,
+      credentials: 'omit',
+      mode: 'cors',
+      redirect: 'follow',
+    });
   } catch (e) {
+    if (unanswered.signal.aborted && signal?.aborted !== true) {
+      return fail(
+        'stalled',
+        `The ${label} at ${url} did not answer: no reply for ${stallMs / 1000} s, so the download was cancelled.`,
+        undefined,
+        e,
+      );
+    }
     if (isAbort(e, signal)) return fail('aborted', `Loading the ${label} was cancelled.`, undefined, e);
     const pageOrigin = options.pageOrigin ?? (globalThis as { location?: { origin?: string } }).location?.origin;
     if (pageOrigin !== undefined && parsed.origin !== pageOrigin) {
@@ -232,6 +232,8 @@ async function request({ url, label, options, fail }: FetchJob, parsed: URL): Pr
       undefined,
       e,
     );
+  } finally {
+    clearTimeout(timer);
   }
 }
 
@@ -341,18 +343,38 @@ export interface PairProgress {
 }
 
 /**
- * Fetch an ASF and its AMC in parallel with combined progress. The first failure aborts the other
- * download and is the one reported.
+ * Reads a clip's skeleton and its motion in parallel, as one read: a failed skeleton aborts the
+ * motion's read (through the signal `read` is given) and is the failure reported; a failed motion
+ * lets the skeleton finish, so that when both fail the message names the ASF, not the faster of the
+ * two. The 'aborted' a skeleton's failure causes in the motion is never what is reported.
  */
+export async function readClipPair<T>(
+  read: (kind: ClipFileKind, signal: AbortSignal) => Promise<T>,
+  signal?: AbortSignal,
+): Promise<{ asf: T; amc: T }> {
+  const inner = new AbortController();
+  const forward = (): void => inner.abort(signal?.reason);
+  if (signal?.aborted) forward();
+  else signal?.addEventListener('abort', forward, { once: true });
+  try {
+    const asfRead = read('asf', inner.signal).catch((e: unknown) => {
+      inner.abort();
+      throw e;
+    });
+    const [asf, amc] = await Promise.allSettled([asfRead, read('amc', inner.signal)]);
+    if (asf.status === 'rejected') throw asf.reason;
+    if (amc.status === 'rejected') throw amc.reason;
+    return { asf: asf.value, amc: amc.value };
+  } finally {
+    signal?.removeEventListener('abort', forward);
+  }
+}
+
+/** Fetch an ASF and its AMC in parallel (readClipPair's rule for failures) with combined progress. */
 export async function fetchClipPair(
   source: { asf: string; amc: string },
   options: Omit<FetchClipOptions, 'onProgress'> & { onProgress?: (p: PairProgress) => void } = {},
 ): Promise<{ asf: FetchedClipFile; amc: FetchedClipFile }> {
-  const inner = new AbortController();
-  const outer = options.signal;
-  const forward = (): void => inner.abort(outer?.reason);
-  if (outer?.aborted) forward();
-  else outer?.addEventListener('abort', forward, { once: true });
   const parts: Record<ClipFileKind, FetchProgress | undefined> = { asf: undefined, amc: undefined };
   const report =
     (kind: ClipFileKind) =>
@@ -364,24 +386,8 @@ export async function fetchClipPair(
       const total = a?.total !== undefined && m?.total !== undefined ? a.total + m.total : undefined;
       options.onProgress?.({ loaded, total });
     };
-  const one = (kind: ClipFileKind, url: string): Promise<FetchedClipFile> =>
-    fetchClipText(url, kind, { ...options, signal: inner.signal, onProgress: report(kind) }).catch((e: unknown) => {
-      inner.abort();
-      throw e;
-    });
-  try {
-    const results = await Promise.allSettled([one('asf', source.asf), one('amc', source.amc)]);
-    // Report the real cause, not the 'aborted' that it caused in the other download.
-    const failures = results
-      .filter((r): r is PromiseRejectedResult => r.status === 'rejected')
-      .map((r) => r.reason as unknown);
-    if (failures.length > 0) {
-      const real = failures.find((e) => !(e instanceof ClipFetchError && e.kind === 'aborted'));
-      throw real ?? failures[0];
-    }
-    const [asf, amc] = results as [PromiseFulfilledResult<FetchedClipFile>, PromiseFulfilledResult<FetchedClipFile>];
-    return { asf: asf.value, amc: amc.value };
-  } finally {
-    outer?.removeEventListener('abort', forward);
-  }
+  return readClipPair(
+    (kind, signal) => fetchClipText(source[kind], kind, { ...options, signal, onProgress: report(kind) }),
+    options.signal,
+  );
 }

@@ -4,7 +4,8 @@ import type { AddressInfo } from 'node:net';
 
 import { afterAll, afterEach, beforeAll, describe, expect, it, vi } from 'vitest';
 
-import { FETCH_STALL_MS } from '../../src/formats/limits.ts';
+import { loadClip, SinewLoadError } from '../../src/embed/clip.ts';
+import { FETCH_STALL_MS, MAX_FILE_BYTES } from '../../src/formats/limits.ts';
 import {
   ClipFetchError,
   fetchClipPair,
@@ -274,6 +275,39 @@ describe('a body that stops arriving after the headers', () => {
     expect(cancelled).toBe(true);
   });
 
+  it('is cancelled FETCH_STALL_MS after the request when no reply comes', async () => {
+    vi.useFakeTimers();
+    let aborted = false;
+    const silent: typeof fetch = (_, init) =>
+      new Promise((_resolve, reject) =>
+        init!.signal!.addEventListener('abort', () => {
+          aborted = true;
+          reject(new DOMException('aborted', 'AbortError'));
+        }),
+      );
+    const p = failure(fetchClipText('https://h.example/silent.asf', 'asf', { fetch: silent }));
+    await vi.advanceTimersByTimeAsync(FETCH_STALL_MS - 1);
+    expect(aborted).toBe(false);
+    await vi.advanceTimersByTimeAsync(1);
+    const e = await p;
+    expect(e.kind).toBe('stalled');
+    expect(e.message).toBe(
+      `The skeleton file (ASF) at https://h.example/silent.asf did not answer: no reply for ${FETCH_STALL_MS / 1000} s, ` +
+        'so the download was cancelled.',
+    );
+  });
+
+  it("the caller's cancel while waiting for the reply is a cancel, not a stall", async () => {
+    const user = new AbortController();
+    const silent: typeof fetch = (_, init) =>
+      new Promise((_resolve, reject) =>
+        init!.signal!.addEventListener('abort', () => reject(new DOMException('aborted', 'AbortError'))),
+      );
+    const p = failure(fetchClipText('https://h.example/silent.asf', 'asf', { fetch: silent, signal: user.signal }));
+    user.abort();
+    expect((await p).kind).toBe('aborted');
+  });
+
   it('a slow body whose chunks each come within the limit is read to the end', async () => {
     vi.useFakeTimers();
     const lines = ['1\n', 'root 0 0 0 0 0 0\n', '2\n', 'root 1 1 1 1 1 1\n'];
@@ -333,6 +367,51 @@ describe('fetchClipPair', () => {
     );
     expect(e.kind).toBe('not-found');
     expect(e.fileKind).toBe('asf');
+  });
+
+  it('names the ASF when both fail, even when the AMC fails first', async () => {
+    // The ASF's answer is held back until the AMC has failed (then it fails too): before, the AMC's
+    // failure aborted the ASF's download and was the one reported.
+    let amcFailed!: () => void;
+    const afterAmc = new Promise<void>((resolve) => (amcFailed = resolve));
+    const f: typeof fetch = async (url, init) => {
+      if (urlOf(url).endsWith('.amc')) {
+        queueMicrotask(amcFailed);
+        return new Response('gone', { status: 404 });
+      }
+      await afterAmc;
+      // One task later: every microtask of the AMC's failure (and any abort it causes) has run.
+      await new Promise((resolve) => setTimeout(resolve, 0));
+      if (init?.signal?.aborted) throw new DOMException('aborted', 'AbortError');
+      return new Response('denied', { status: 403 });
+    };
+    const e = await failure(
+      fetchClipPair({ asf: 'https://h.example/x.asf', amc: 'https://h.example/x.amc' }, { fetch: f }),
+    );
+    expect(e.fileKind).toBe('asf');
+    expect(e.kind).not.toBe('aborted');
+  });
+
+  it("the widget's load() follows the same rule: a motion refused first, a skeleton refused after", async () => {
+    // loadClip reads a URL against the page's address, through the global fetch; the ASF's answer
+    // comes one task after the motion, a file over the size limit, has been refused.
+    vi.stubGlobal('document', { baseURI: 'https://h.example/' });
+    vi.stubGlobal('fetch', async () => {
+      await new Promise((resolve) => setTimeout(resolve, 0));
+      return new Response('denied', { status: 403 });
+    });
+    try {
+      const big = new File(['x'], 'x.amc');
+      Object.defineProperty(big, 'size', { value: MAX_FILE_BYTES + 1 });
+      const e: unknown = await loadClip({ asf: 'x.asf', amc: big }).then(
+        () => null,
+        (error: unknown) => error,
+      );
+      expect(e).toBeInstanceOf(SinewLoadError);
+      expect((e as SinewLoadError).detail).toMatchObject({ type: 'fetch', file: 'x.asf' });
+    } finally {
+      vi.unstubAllGlobals();
+    }
   });
 });
 
