@@ -78,10 +78,17 @@ export default tseslint.config(
     },
   },
   {
-    // Small functions in the product (tests and benches are lists of cases and steps): none over
-    // 120 lines, classes declared inside a function (mixins) not counted (scripts/lint/max-function-lines.js).
+    // Small functions in the product: none over 100 lines of code (blank and comment lines not
+    // counted; a nested function's lines count in its parent too, and it is checked on its own).
+    // 100 is about two screens of code, and room for a per-frame hot loop written out (V8 boxes
+    // doubles passed to calls it does not inline; the longest, in src/muscles, fit). A mixin
+    // (`function XFeature(Base) { abstract class ... }` in src/embed/features) is as long as its
+    // class: it carries an `eslint-disable-next-line max-lines-per-function`, which silences the
+    // report on that line only, so each of its methods is still checked.
+    // Off for tests, benches and scripts: a describe() callback or a bench suite is a list of
+    // cases or steps, long by nature, and the build scripts run offline, once.
     files: ['src/**/*.ts'],
-    rules: { 'sinew/max-function-lines': ['error', { max: 120 }] },
+    rules: { 'max-lines-per-function': ['error', { max: 100, skipBlankLines: true, skipComments: true }] },
   },
   {
     // src/workers alone creates Workers (one place owns their lifetime and transfer protocol).

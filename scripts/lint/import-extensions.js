@@ -5,8 +5,6 @@
 import { existsSync, statSync } from 'node:fs';
 import { dirname, resolve } from 'node:path';
 
-import { maxFunctionLines } from './max-function-lines.js';
-
 const isFile = (p) => existsSync(p) && statSync(p).isFile();
 
 /** The specifier with `.ts` added (or `.js` swapped), or null when it is already right or not ours. */
@@ -49,4 +47,4 @@ export const importExtensions = {
   },
 };
 
-export default { rules: { 'import-extensions': importExtensions, 'max-function-lines': maxFunctionLines } };
+export default { rules: { 'import-extensions': importExtensions } };

@@ -63,8 +63,8 @@ export function applyCouplings(model: BodyModel, qpos: Float64Array): void {
 export function modelForwardKinematics(fk: ModelFk, qpos: Float64Array, out: Float64Array | Float32Array): void {
   const { model, pos: X, quat: Q } = fk;
   const bodies = model.bodies;
-  const J = model.joints;
   for (let b = 0; b < bodies.length; b++) {
+    // Placement: x = x_parent + R(q_parent) pos, q = q_parent * quat.
     const body = bodies[b];
     const p = body.parent;
     // Indexed reads, not destructuring (which goes through an iterator and allocates).
@@ -104,79 +104,91 @@ export function modelForwardKinematics(fk: ModelFk, qpos: Float64Array, out: Flo
       Q[qo + 2] = pw * by - qx * bz + qy * bw + qz * bx;
       Q[qo + 3] = pw * bz + qx * by - qy * bx + qz * bw;
     }
-    const start = fk.jointStart[b];
-    for (let k = 0; k < fk.jointCount[b]; k++) {
-      const j = J[start + k];
-      const d = qpos[start + k] - j.ref;
-      const ja = j.axis;
-      const ax = ja[0],
-        ay = ja[1],
-        az = ja[2];
-      if (j.type === 'slide') {
-        const w = Q[qo],
-          x = Q[qo + 1],
-          y = Q[qo + 2],
-          z = Q[qo + 3];
-        // x += R(q) axis d (rotate inlined: no scratch needed for a sum).
-        const vx = ax * d,
-          vy = ay * d,
-          vz = az * d;
-        const cx = y * vz - z * vy,
-          cy = z * vx - x * vz,
-          cz = x * vy - y * vx;
-        X[xo] += vx + 2 * (w * cx + y * cz - z * cy);
-        X[xo + 1] += vy + 2 * (w * cy + z * cx - x * cz);
-        X[xo + 2] += vz + 2 * (w * cz + x * cy - y * cx);
-        continue;
-      }
-      const jp = j.pos;
-      const jx = jp[0],
-        jy = jp[1],
-        jz = jp[2];
-      const hasAnchor = jx !== 0 || jy !== 0 || jz !== 0;
-      // anchor a = x + R(q) p_j
-      let anx = X[xo],
-        any = X[xo + 1],
-        anz = X[xo + 2];
-      if (hasAnchor) {
-        const w = Q[qo],
-          x = Q[qo + 1],
-          y = Q[qo + 2],
-          z = Q[qo + 3];
-        const cx = y * jz - z * jy,
-          cy = z * jx - x * jz,
-          cz = x * jy - y * jx;
-        anx += jx + 2 * (w * cx + y * cz - z * cy);
-        any += jy + 2 * (w * cy + z * cx - x * cz);
-        anz += jz + 2 * (w * cz + x * cy - y * cx);
-      }
-      const sn = Math.sin(0.5 * d);
-      const hw = Math.cos(0.5 * d),
-        hx = ax * sn,
-        hy = ay * sn,
-        hz = az * sn;
-      const qw0 = Q[qo],
-        qx0 = Q[qo + 1],
-        qy0 = Q[qo + 2],
-        qz0 = Q[qo + 3];
-      Q[qo] = qw0 * hw - qx0 * hx - qy0 * hy - qz0 * hz;
-      Q[qo + 1] = qw0 * hx + qx0 * hw + qy0 * hz - qz0 * hy;
-      Q[qo + 2] = qw0 * hy - qx0 * hz + qy0 * hw + qz0 * hx;
-      Q[qo + 3] = qw0 * hz + qx0 * hy - qy0 * hx + qz0 * hw;
-      if (hasAnchor) {
-        const w = Q[qo],
-          x = Q[qo + 1],
-          y = Q[qo + 2],
-          z = Q[qo + 3];
-        const cx = y * jz - z * jy,
-          cy = z * jx - x * jz,
-          cz = x * jy - y * jx;
-        X[xo] = anx - (jx + 2 * (w * cx + y * cz - z * cy));
-        X[xo + 1] = any - (jy + 2 * (w * cy + z * cx - x * cz));
-        X[xo + 2] = anz - (jz + 2 * (w * cz + x * cy - y * cx));
-      }
+    moveByJoints(fk, b, qpos);
+    writeMatrix(Q, 4 * b, X, 3 * b, out, 16 * b);
+  }
+}
+
+/**
+ * Body b moved by each of its joints in order, with d = qpos - ref. Slide: x += R(q) axis d.
+ * Hinge, a turn about its anchor: a = x + R(q) p_j; q = q * rot(axis, d); x = a - R(q) p_j.
+ */
+function moveByJoints(fk: ModelFk, b: number, qpos: Float64Array): void {
+  const { pos: X, quat: Q } = fk;
+  const J = fk.model.joints;
+  const xo = 3 * b;
+  const qo = 4 * b;
+  const start = fk.jointStart[b];
+  for (let k = 0; k < fk.jointCount[b]; k++) {
+    const j = J[start + k];
+    const d = qpos[start + k] - j.ref;
+    const ja = j.axis;
+    const ax = ja[0],
+      ay = ja[1],
+      az = ja[2];
+    if (j.type === 'slide') {
+      const w = Q[qo],
+        x = Q[qo + 1],
+        y = Q[qo + 2],
+        z = Q[qo + 3];
+      // Rotate inlined: no scratch needed for a sum.
+      const vx = ax * d,
+        vy = ay * d,
+        vz = az * d;
+      const cx = y * vz - z * vy,
+        cy = z * vx - x * vz,
+        cz = x * vy - y * vx;
+      X[xo] += vx + 2 * (w * cx + y * cz - z * cy);
+      X[xo + 1] += vy + 2 * (w * cy + z * cx - x * cz);
+      X[xo + 2] += vz + 2 * (w * cz + x * cy - y * cx);
+      continue;
     }
-    writeMatrix(Q, qo, X, xo, out, 16 * b);
+    const jp = j.pos;
+    const jx = jp[0],
+      jy = jp[1],
+      jz = jp[2];
+    const hasAnchor = jx !== 0 || jy !== 0 || jz !== 0;
+    // anchor a = x + R(q) p_j
+    let anx = X[xo],
+      any = X[xo + 1],
+      anz = X[xo + 2];
+    if (hasAnchor) {
+      const w = Q[qo],
+        x = Q[qo + 1],
+        y = Q[qo + 2],
+        z = Q[qo + 3];
+      const cx = y * jz - z * jy,
+        cy = z * jx - x * jz,
+        cz = x * jy - y * jx;
+      anx += jx + 2 * (w * cx + y * cz - z * cy);
+      any += jy + 2 * (w * cy + z * cx - x * cz);
+      anz += jz + 2 * (w * cz + x * cy - y * cx);
+    }
+    const sn = Math.sin(0.5 * d);
+    const hw = Math.cos(0.5 * d),
+      hx = ax * sn,
+      hy = ay * sn,
+      hz = az * sn;
+    const qw0 = Q[qo],
+      qx0 = Q[qo + 1],
+      qy0 = Q[qo + 2],
+      qz0 = Q[qo + 3];
+    Q[qo] = qw0 * hw - qx0 * hx - qy0 * hy - qz0 * hz;
+    Q[qo + 1] = qw0 * hx + qx0 * hw + qy0 * hz - qz0 * hy;
+    Q[qo + 2] = qw0 * hy - qx0 * hz + qy0 * hw + qz0 * hx;
+    Q[qo + 3] = qw0 * hz + qx0 * hy - qy0 * hx + qz0 * hw;
+    if (hasAnchor) {
+      const w = Q[qo],
+        x = Q[qo + 1],
+        y = Q[qo + 2],
+        z = Q[qo + 3];
+      const cx = y * jz - z * jy,
+        cy = z * jx - x * jz,
+        cz = x * jy - y * jx;
+      X[xo] = anx - (jx + 2 * (w * cx + y * cz - z * cy));
+      X[xo + 1] = any - (jy + 2 * (w * cy + z * cx - x * cz));
+      X[xo + 2] = anz - (jz + 2 * (w * cz + x * cy - y * cx));
+    }
   }
 }
 

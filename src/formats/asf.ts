@@ -422,21 +422,28 @@ function parseBonedata(cur: Cursor, units: AsfUnits | undefined): AsfBone[] {
   return bones;
 }
 
+/** A bone block's fields as read, before the required ones are checked. */
+interface BoneFields {
+  id?: number;
+  name?: string;
+  direction?: Vec3;
+  length?: number;
+  /** In radians (the file's angle unit already applied). */
+  axis?: Vec3;
+  axisOrd: AxisOrder;
+  dof: Dof[];
+  /** As written, in the file's angle unit; where the `limits` field starts. */
+  limitsRaw?: Array<[number, number]>;
+  limitsAt: [number, number];
+  bodymass?: number;
+  cofmass?: number;
+}
+
 function parseBone(cur: Cursor, units: AsfUnits | undefined, beginLine: number, index: number): AsfBone {
   const k = angleScale(units);
-  let id: number | undefined;
-  let name: string | undefined;
-  let direction: Vec3 | undefined;
-  let length: number | undefined;
-  let axis: Vec3 | undefined;
-  let axisOrd: AxisOrder = 'XYZ';
-  const dof: Dof[] = [];
-  let limitsRaw: Array<[number, number]> | undefined;
-  let limitsAt: [number, number] = [beginLine, 1];
-  let bodymass: number | undefined;
-  let cofmass: number | undefined;
+  const fields: BoneFields = { axisOrd: 'XYZ', dof: [], limitsAt: [beginLine, 1] };
   const seen = new Set<string>();
-  const label = (): string => (name ? `bone '${name}'` : `the bone block at line ${beginLine}`);
+  const label = (): string => (fields.name ? `bone '${fields.name}'` : `the bone block at line ${beginLine}`);
 
   for (;;) {
     if (!cur.line) cur.fail('unexpected-token', `${label()} has no 'end'`);
@@ -453,60 +460,76 @@ function parseBone(cur: Cursor, units: AsfUnits | undefined, beginLine: number, 
     }
     if (seen.has(key)) cur.fail('unexpected-token', `${label()} has '${key}' twice`, at);
     seen.add(key);
-    switch (key) {
-      case 'id':
-        id = cur.number('the bone id');
-        break;
-      case 'name':
-        name = cur.word('the bone name');
-        break;
-      case 'direction':
-        direction = vec3(cur, 'direction');
-        break;
-      case 'length': {
-        const lAt = cur.here();
-        length = cur.number('the bone length');
-        if (length < 0) cur.fail('bad-number', `the bone length must not be negative, found ${length}`, lAt);
-        break;
-      }
-      case 'axis': {
-        const a = vec3(cur, 'axis');
-        axis = [a[0] * k, a[1] * k, a[2] * k];
-        axisOrd = axisOrder(cur);
-        break;
-      }
-      case 'dof':
-        parseDofs(cur, at[0], dof);
-        break;
-      case 'limits':
-        limitsAt = at;
-        limitsRaw = parseLimitPairs(cur);
-        break;
-      case 'bodymass':
-        bodymass = cur.number('the body mass');
-        break;
-      case 'cofmass':
-        cofmass = cur.number('the centre-of-mass position');
-        break;
-      default:
-        cur.fail(
-          'unexpected-token',
-          `unknown bone field '${key}' (expected id, name, direction, length, axis, dof, limits, bodymass, cofmass or end)`,
-          at,
-        );
-    }
+    readBoneField(cur, key, at, k, fields);
     if (!cur.atLineStart() && key !== 'limits') {
       cur.fail('unexpected-token', `unexpected '${cur.peek()}' after the bone field '${key}'`);
     }
   }
   cur.field = 0;
+  return assembleBone(cur, fields, k, beginLine, index);
+}
+
+/** The value of the bone field `key` (its name just read, at `at`) into `fields`; k: the angle scale. */
+function readBoneField(cur: Cursor, key: string, at: [number, number], k: number, fields: BoneFields): void {
+  switch (key) {
+    case 'id':
+      fields.id = cur.number('the bone id');
+      break;
+    case 'name':
+      fields.name = cur.word('the bone name');
+      break;
+    case 'direction':
+      fields.direction = vec3(cur, 'direction');
+      break;
+    case 'length': {
+      const lAt = cur.here();
+      const length = cur.number('the bone length');
+      if (length < 0) cur.fail('bad-number', `the bone length must not be negative, found ${length}`, lAt);
+      fields.length = length;
+      break;
+    }
+    case 'axis': {
+      const a = vec3(cur, 'axis');
+      fields.axis = [a[0] * k, a[1] * k, a[2] * k];
+      fields.axisOrd = axisOrder(cur);
+      break;
+    }
+    case 'dof':
+      parseDofs(cur, at[0], fields.dof);
+      break;
+    case 'limits':
+      fields.limitsAt = at;
+      fields.limitsRaw = parseLimitPairs(cur);
+      break;
+    case 'bodymass':
+      fields.bodymass = cur.number('the body mass');
+      break;
+    case 'cofmass':
+      fields.cofmass = cur.number('the centre-of-mass position');
+      break;
+    default:
+      cur.fail(
+        'unexpected-token',
+        `unknown bone field '${key}' (expected id, name, direction, length, axis, dof, limits, bodymass, cofmass or end)`,
+        at,
+      );
+  }
+}
+
+/** The bone from its block's fields, once the required ones are there and the limits match the dofs. */
+function assembleBone(cur: Cursor, fields: BoneFields, k: number, beginLine: number, index: number): AsfBone {
+  const { id, name, direction, length, axis, dof, limitsRaw, bodymass, cofmass } = fields;
   const where: [number, number] = [beginLine, 1];
   if (name === undefined) cur.fail('missing-field', `the bone block at line ${beginLine} has no 'name'`, where);
   if (direction === undefined) cur.fail('missing-field', `bone '${name}' has no 'direction'`, where);
   if (length === undefined) cur.fail('missing-field', `bone '${name}' has no 'length'`, where);
   if (axis === undefined) cur.fail('missing-field', `bone '${name}' has no 'axis'`, where);
   if (limitsRaw && limitsRaw.length !== dof.length) {
-    cur.fail('value-count', `bone '${name}' has ${dof.length} dofs but ${limitsRaw.length} limit pairs`, limitsAt);
+    cur.fail(
+      'value-count',
+      `bone '${name}' has ${dof.length} dofs but ${limitsRaw.length} limit pairs`,
+      fields.limitsAt,
+    );
   }
   // Rotation limits are in the file's angle unit; translation and length limits as they are.
   const limits = (limitsRaw ?? []).map(([lo, hi], i): [number, number] => {
@@ -519,7 +542,7 @@ function parseBone(cur: Cursor, units: AsfUnits | undefined, beginLine: number, 
     direction,
     length,
     axis,
-    axisOrder: axisOrd,
+    axisOrder: fields.axisOrd,
     dof,
     limits,
     parent: '',

@@ -98,6 +98,9 @@ const DEFAULT_TRANSLATION_STEP_MM = 0.1;
 /** |q| limit: keeps zigzag/varint arithmetic exact in doubles (2^53) even for second-order residuals. */
 const MAX_QUANTUM = 2 ** 48;
 
+/** The prediction that frame i's quantum is stored as a residual of (see the file comment). */
+const predictQuantum = (i: number, q1: number, q2: number): number => (i === 0 ? 0 : i === 1 ? q1 : 2 * q1 - q2);
+
 // ---------------------------------------------------------------------------------------------
 // ASF minification
 
@@ -474,8 +477,7 @@ function encodePayload(
           `frame ${amc.frameNumbers[frames[i]]} has a value (${value}) that cannot be packed`,
         );
       }
-      const prediction = i === 0 ? 0 : i === 1 ? q1 : 2 * q1 - q2;
-      w.zigzag(q - prediction);
+      w.zigzag(q - predictQuantum(i, q1, q2));
       q2 = q1;
       q1 = q;
     }
@@ -561,6 +563,54 @@ export async function unpackClip(text: string): Promise<UnpackedClip> {
 
 function decodePayload(payload: Uint8Array): UnpackedClip {
   const r = new ByteReader(payload);
+  const { asfText, asfName, amcName, frameRate, frameStride, sourceFirstFrame, frameCount } = readPackHeader(r);
+  const asf = parseAsf(asfText, asfName);
+  const { layout, rotations } = readChannelLayout(r, asf);
+  const channelCount = rotations.length;
+  const rotationStep = r.f64('the rotation step');
+  const translationStep = r.f64('the translation step');
+  if (!(rotationStep > 0 && rotationStep < 1) || !(translationStep > 0 && translationStep < 1e3)) {
+    throw new PackError(
+      'corrupt',
+      LINK,
+      `impossible quantization steps (${rotationStep} rad, ${translationStep} units)`,
+    );
+  }
+  if (frameCount * channelCount > MAX_MOTION_VALUES) {
+    throw new PackError(
+      'too-large',
+      LINK,
+      `the clip has ${frameCount} frames of ${channelCount} channels, more than the limit of ${MAX_MOTION_VALUES} values`,
+    );
+  }
+  // Each value takes at least one byte, so a frame count beyond the bytes left is corrupt; this
+  // also bounds the allocation below by the (already capped) payload size.
+  if (frameCount * (channelCount + 1) > payload.length) {
+    throw new PackError(
+      'corrupt',
+      LINK,
+      `the header promises ${frameCount} frames of ${channelCount} channels, more than the data holds`,
+    );
+  }
+  const frameNumbers = readFrameNumbers(r, frameCount);
+  const steps = rotations.map((isRot) => (isRot ? rotationStep : translationStep));
+  const data = readMotion(r, frameCount, steps);
+  if (!r.done) throw new PackError('corrupt', LINK, 'unexpected bytes after the motion');
+  const amc: AmcData = {
+    fileName: amcName,
+    frameCount,
+    channelCount,
+    data,
+    frameNumbers,
+    layout,
+    frameRate,
+    warnings: [],
+  };
+  return { asfText, asf, amc, sourceFirstFrame, frameStride, rotationStep, translationStep };
+}
+
+/** The payload's header: the skeleton text, the file names, the timing and the frame count (checked). */
+function readPackHeader(r: ByteReader) {
   const asfText = r.str('the skeleton');
   const asfName = r.str('the skeleton file name');
   const amcName = r.str('the motion file name');
@@ -578,8 +628,11 @@ function decodePayload(payload: Uint8Array): UnpackedClip {
   if (frameCount > MAX_FRAMES) {
     throw new PackError('too-large', LINK, `the clip has ${frameCount} frames, more than the limit of ${MAX_FRAMES}`);
   }
-  const asf = parseAsf(asfText, asfName);
+  return { asfText, asfName, amcName, frameRate, frameStride, sourceFirstFrame, frameCount };
+}
 
+/** The channel groups (bone and dofs) of `asf`, and per channel whether it is a rotation. */
+function readChannelLayout(r: ByteReader, asf: AsfData): { layout: ChannelGroup[]; rotations: boolean[] } {
   const groupCount = r.varint('the channel groups');
   if (groupCount > asf.bones.length + 1)
     throw new PackError(
@@ -588,9 +641,8 @@ function decodePayload(payload: Uint8Array): UnpackedClip {
       `${groupCount} channel groups for a skeleton of ${asf.bones.length + 1} bones`,
     );
   const layout: ChannelGroup[] = [];
-  const steps: number[] = [];
   let offset = 0;
-  const dofKinds: boolean[] = [];
+  const rotations: boolean[] = [];
   for (let g = 0; g < groupCount; g++) {
     const boneIndex = r.varint('a channel group') - 1;
     if (boneIndex >= asf.bones.length)
@@ -606,39 +658,16 @@ function decodePayload(payload: Uint8Array): UnpackedClip {
       const code = r.u8('a channel');
       if (code >= DOF_CODES.length) throw new PackError('corrupt', LINK, `unknown channel code ${code}`);
       dof.push(DOF_CODES[code]);
-      dofKinds.push(isRotation(DOF_CODES[code]));
+      rotations.push(isRotation(DOF_CODES[code]));
     }
     layout.push({ bone: boneIndex < 0 ? 'root' : asf.bones[boneIndex].name, boneIndex, dof, offset });
     offset += n;
   }
-  const channelCount = offset;
-  const rotationStep = r.f64('the rotation step');
-  const translationStep = r.f64('the translation step');
-  if (!(rotationStep > 0 && rotationStep < 1) || !(translationStep > 0 && translationStep < 1e3)) {
-    throw new PackError(
-      'corrupt',
-      LINK,
-      `impossible quantization steps (${rotationStep} rad, ${translationStep} units)`,
-    );
-  }
-  for (const isRot of dofKinds) steps.push(isRot ? rotationStep : translationStep);
-  if (frameCount * channelCount > MAX_MOTION_VALUES) {
-    throw new PackError(
-      'too-large',
-      LINK,
-      `the clip has ${frameCount} frames of ${channelCount} channels, more than the limit of ${MAX_MOTION_VALUES} values`,
-    );
-  }
-  // Each value takes at least one byte, so a frame count beyond the bytes left is corrupt; this
-  // also bounds the allocation below by the (already capped) payload size.
-  if (frameCount * (channelCount + 1) > payload.length) {
-    throw new PackError(
-      'corrupt',
-      LINK,
-      `the header promises ${frameCount} frames of ${channelCount} channels, more than the data holds`,
-    );
-  }
+  return { layout, rotations };
+}
 
+/** The source frame numbers: the first as is, then each as its gap to the one before, less one. */
+function readFrameNumbers(r: ByteReader, frameCount: number): Int32Array {
   const frameNumbers = new Int32Array(frameCount);
   let previous = 0;
   for (let i = 0; i < frameCount; i++) {
@@ -646,30 +675,24 @@ function decodePayload(payload: Uint8Array): UnpackedClip {
     previous = i === 0 ? v : previous + v + 1;
     frameNumbers[i] = previous;
   }
+  return frameNumbers;
+}
+
+/** The motion, channel by channel: each quantum from its residual, times the channel's step. */
+function readMotion(r: ByteReader, frameCount: number, steps: number[]): Float32Array {
+  const channelCount = steps.length;
   const data = new Float32Array(frameCount * channelCount);
   for (let c = 0; c < channelCount; c++) {
     const step = steps[c];
     let q1 = 0;
     let q2 = 0;
     for (let i = 0; i < frameCount; i++) {
-      const prediction = i === 0 ? 0 : i === 1 ? q1 : 2 * q1 - q2;
-      const q = prediction + r.zigzag('the motion');
+      const q = predictQuantum(i, q1, q2) + r.zigzag('the motion');
       if (Math.abs(q) > MAX_QUANTUM) throw new PackError('corrupt', LINK, 'a motion value is out of range');
       data[i * channelCount + c] = q * step;
       q2 = q1;
       q1 = q;
     }
   }
-  if (!r.done) throw new PackError('corrupt', LINK, 'unexpected bytes after the motion');
-  const amc: AmcData = {
-    fileName: amcName,
-    frameCount,
-    channelCount,
-    data,
-    frameNumbers,
-    layout,
-    frameRate,
-    warnings: [],
-  };
-  return { asfText, asf, amc, sourceFirstFrame, frameStride, rotationStep, translationStep };
+  return data;
 }

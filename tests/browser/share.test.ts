@@ -15,7 +15,7 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 
 import { parseAsf } from '../../src/formats/asf.ts';
 import { buildSkeleton } from '../../src/kinematics/skeleton.ts';
-import type { Skeleton } from '../../src/kinematics/types.ts';
+import { endErrorBound } from '../pack-bound.ts';
 import { dropFiles, fixtureText, installPageHelpers, type PageSession, REPO_ROOT, useBrowserApp } from './harness.ts';
 
 const app = useBrowserApp();
@@ -100,29 +100,6 @@ function startOtherOrigin(): Promise<{ origin: string; server: Server }> {
       resolve({ origin: `http://127.0.0.1:${(server.address() as AddressInfo).port}`, server }),
     );
   });
-}
-
-/**
- * Bound on how far each bone END can move when every rotation channel is off by at most hRot rad
- * and every translation by hT file units: a bone's global rotation error is at most its parent's plus
- * its own Euler errors, and an end moves by at most (parent end error) + angle * length. (The same
- * bound as tests/unit/pack.test.ts.) File units.
- */
-function endErrorBound(skeleton: Skeleton, hRot: number, hT: number): Float64Array {
-  const n = skeleton.boneCount;
-  const theta = new Float64Array(n);
-  const end = new Float64Array(n);
-  for (let i = 0; i < n; i++) {
-    const dofs = skeleton.dofs[i];
-    const rot = dofs.filter((d) => d[0] === 'r').length;
-    const trans = dofs.filter((d) => d[0] === 't').length;
-    const stretch = dofs.includes('l') ? hT : 0;
-    const p = skeleton.parents[i];
-    theta[i] = (p < 0 ? 0 : theta[p]) + rot * hRot;
-    const start = (p < 0 ? 0 : end[p]) + Math.sqrt(trans) * hT;
-    end[i] = start + theta[i] * (skeleton.lengths[i] + stretch) + stretch;
-  }
-  return end;
 }
 
 describe('share links', () => {

@@ -14,6 +14,7 @@ import {
   type ParseErrorCode,
 } from '../../src/formats/index.ts';
 import { fixturePath } from '../fixture-path.ts';
+import { lineOf, replaceOnce } from './fixture-edits.ts';
 
 const CMU = fixturePath('cmu');
 const asf60 = parseAsf(readFileSync(join(CMU, '60', '60.asf'), 'utf8'), '60.asf');
@@ -22,15 +23,6 @@ const raw = readFileSync(join(CMU, '60', '60_01.amc'), 'utf8');
 const base = raw.replace(/\r\n/g, '\n');
 const FIRST_LFEMUR = 'lfemur -5.27123 0.445746 -14.6181';
 
-function lineOf(text: string, needle: string): number {
-  const i = text.indexOf(needle);
-  if (i < 0) throw new Error(`fixture edit failed: '${needle}' not found`);
-  return text.slice(0, i).split('\n').length;
-}
-function replaceOnce(text: string, from: string, to: string): string {
-  if (!text.includes(from)) throw new Error(`fixture edit failed: '${from}' not found`);
-  return text.replace(from, to);
-}
 function parseError(text: string, asf: AsfData = asf60): ParseError {
   try {
     parseAmc(text, asf, 'bad.amc');

@@ -7,22 +7,13 @@ import { describe, expect, it } from 'vitest';
 
 import { isParseError, parseAsf, type ParseError, type ParseErrorCode } from '../../src/formats/index.ts';
 import { fixturePath } from '../fixture-path.ts';
+import { lineOf, replaceOnce } from './fixture-edits.ts';
 
 const CMU = fixturePath('cmu');
 // CMU writes CRLF; the edits below are written with \n (CRLF itself is tested separately).
 const raw = readFileSync(join(CMU, '60', '60.asf'), 'utf8');
 const base = raw.replace(/\r\n/g, '\n');
 
-/** 1-based line of the first line containing `needle`. */
-function lineOf(text: string, needle: string): number {
-  const i = text.indexOf(needle);
-  if (i < 0) throw new Error(`fixture edit failed: '${needle}' not found`);
-  return text.slice(0, i).split('\n').length;
-}
-function replaceOnce(text: string, from: string, to: string): string {
-  if (!text.includes(from)) throw new Error(`fixture edit failed: '${from}' not found`);
-  return text.replace(from, to);
-}
 function parseError(text: string, file = 'bad.asf'): ParseError {
   try {
     parseAsf(text, file);

@@ -18,8 +18,8 @@ import {
 import type { AmcData, AsfData } from '../../src/formats/types.ts';
 import { computePose, createPose } from '../../src/kinematics/fk.ts';
 import { buildSkeleton } from '../../src/kinematics/skeleton.ts';
-import type { Skeleton } from '../../src/kinematics/types.ts';
 import { LINK_BUDGET_CHARS, maxFramesForLink, packClipForLink } from '../../src/share/link-budget.ts';
+import { endErrorBound } from '../pack-bound.ts';
 
 const CMU = new URL('../../tests/fixtures/cmu/', import.meta.url);
 
@@ -53,30 +53,6 @@ async function rejection(p: Promise<unknown>): Promise<PackError> {
     return e as PackError;
   }
   throw new Error('expected a PackError');
-}
-
-/**
- * Upper bound on how far each bone END can move when every rotation channel is off by at most
- * hRot (radians) and every translation channel by at most hT (file units):
- * - rotation distance is bi-invariant, so a bone's global rotation error is at most its parent's
- *   plus the sum of its own Euler angle errors (conjugation by C does not change it);
- * - |R1 - R2| <= rotation angle, so an end moves by at most (parent end error) + angle * length.
- */
-function endErrorBound(skeleton: Skeleton, hRot: number, hT: number): Float64Array {
-  const n = skeleton.boneCount;
-  const theta = new Float64Array(n);
-  const end = new Float64Array(n);
-  for (let i = 0; i < n; i++) {
-    const dofs = skeleton.dofs[i];
-    const rot = dofs.filter((d) => d[0] === 'r').length;
-    const trans = dofs.filter((d) => d[0] === 't').length;
-    const stretch = dofs.includes('l') ? hT : 0;
-    const p = skeleton.parents[i];
-    theta[i] = (p < 0 ? 0 : theta[p]) + rot * hRot;
-    const start = (p < 0 ? 0 : end[p]) + Math.sqrt(trans) * hT;
-    end[i] = start + theta[i] * (skeleton.lengths[i] + stretch) + stretch;
-  }
-  return end;
 }
 
 /** Largest |end_orig - end_unpacked| per bone over all frames, file units. */

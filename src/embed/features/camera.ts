@@ -30,6 +30,7 @@ export function parseOrbitText(text: string | null): Orbit | null {
   return { azimuthDeg, elevationDeg, distance, target: [x, y, z] };
 }
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function CameraFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class Camera extends Base implements CameraApi {
     static override get observedAttributes(): string[] {

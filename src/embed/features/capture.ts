@@ -56,6 +56,7 @@ export interface CaptureApi {
   projectJoint(figure: number, bone: number): { x: number; y: number; visible: boolean } | null;
 }
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function CaptureFeature<T extends PlayerConstructor<Needs>>(Base: T) {
   abstract class Capture extends Base implements CaptureApi {
     private rows: Uint8Array | null = null;

@@ -77,6 +77,7 @@ interface ControlsUi {
   loop: HTMLButtonElement;
 }
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
   abstract class Controls extends Base {
     static override get observedAttributes(): string[] {
@@ -102,6 +103,19 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
     }
 
     private buildUi(): ControlsUi {
+      const transport = this.buildTransport();
+      const views = this.buildViewToolbar();
+      const cameras = this.buildCameraToolbar();
+      this.overlay.append(views.views, cameras.cameras, transport.transport);
+      this.refreshOnEvents();
+      return { ...transport, ...views, ...cameras };
+    }
+
+    /** The transport bar, wired to the player's API. */
+    private buildTransport(): Pick<
+      ControlsUi,
+      'transport' | 'play' | 'current' | 'total' | 'scrub' | 'frame' | 'speed' | 'loop'
+    > {
       const play = el('button', { className: 'play', title: 'Play (Space)' }, icon('play'));
       play.setAttribute('aria-label', 'Play');
       play.setAttribute('part', 'play-button');
@@ -125,44 +139,6 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       const transport = el('div', { className: 'transport' }, back, play, forward, time, scrub, frame, speed, loop);
       transport.setAttribute('part', 'transport');
 
-      const views = el('div', { className: 'toolbar left' });
-      views.setAttribute('part', 'view-modes');
-      const viewGroup = el('div', { className: 'segmented' });
-      viewGroup.setAttribute('role', 'group');
-      viewGroup.setAttribute('aria-label', 'View mode');
-      views.append(viewGroup);
-
-      const cameras = el('div', { className: 'toolbar right' });
-      cameras.setAttribute('part', 'camera-presets');
-      const cameraGroup = el('div', { className: 'segmented' });
-      cameraGroup.setAttribute('role', 'group');
-      cameraGroup.setAttribute('aria-label', 'Camera');
-      const cameraButtons = new Map<CameraPreset, HTMLButtonElement>();
-      for (const preset of CAMERA_PRESETS) {
-        const b = el('button', { textContent: CAMERA_LABELS[preset], title: `${CAMERA_LABELS[preset]} view` });
-        b.dataset.preset = preset;
-        b.addEventListener('click', () => this.setCameraPreset(preset));
-        cameraButtons.set(preset, b);
-        cameraGroup.append(b);
-      }
-      cameras.append(cameraGroup);
-      // The compact forms of both toolbars (CSS shows either these or the button groups).
-      const viewSelect = el('select', { className: 'compact-select', title: 'View mode' });
-      viewSelect.setAttribute('aria-label', 'View mode');
-      viewSelect.addEventListener('change', () => (this.viewMode = viewSelect.value));
-      views.append(viewSelect);
-      const cameraSelect = el('select', { className: 'compact-select', title: 'Camera' });
-      cameraSelect.setAttribute('aria-label', 'Camera');
-      // Shown while the view is the reader's own orbit (no preset).
-      cameraSelect.append(el('option', { value: '', textContent: 'Camera', disabled: true }));
-      for (const preset of CAMERA_PRESETS)
-        cameraSelect.append(el('option', { value: preset, textContent: CAMERA_LABELS[preset] }));
-      cameraSelect.addEventListener('change', () => {
-        if (cameraSelect.value) this.setCameraPreset(cameraSelect.value as CameraPreset);
-      });
-      cameras.append(cameraSelect);
-      this.overlay.append(views, cameras, transport);
-
       play.addEventListener('click', () => this.togglePlay());
       back.addEventListener('click', () => this.stepFrame(-1));
       forward.addEventListener('click', () => this.stepFrame(1));
@@ -183,6 +159,57 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       scrub.addEventListener('change', endScrub);
       scrub.addEventListener('input', () => this.seek(Number(scrub.value)));
 
+      return { transport, play, current, total, scrub, frame, speed, loop };
+    }
+
+    /** The view-mode toolbar: a button group (filled in by refreshViews) and its compact menu. */
+    private buildViewToolbar(): Pick<ControlsUi, 'views' | 'viewGroup' | 'viewSelect'> {
+      const views = el('div', { className: 'toolbar left' });
+      views.setAttribute('part', 'view-modes');
+      const viewGroup = el('div', { className: 'segmented' });
+      viewGroup.setAttribute('role', 'group');
+      viewGroup.setAttribute('aria-label', 'View mode');
+      views.append(viewGroup);
+
+      // The compact form (CSS shows either it or the button group; the same for the cameras).
+      const viewSelect = el('select', { className: 'compact-select', title: 'View mode' });
+      viewSelect.setAttribute('aria-label', 'View mode');
+      viewSelect.addEventListener('change', () => (this.viewMode = viewSelect.value));
+      views.append(viewSelect);
+      return { views, viewGroup, viewSelect };
+    }
+
+    /** The camera-preset toolbar: a button per preset and its compact menu. */
+    private buildCameraToolbar(): Pick<ControlsUi, 'cameras' | 'cameraButtons' | 'cameraSelect'> {
+      const cameras = el('div', { className: 'toolbar right' });
+      cameras.setAttribute('part', 'camera-presets');
+      const cameraGroup = el('div', { className: 'segmented' });
+      cameraGroup.setAttribute('role', 'group');
+      cameraGroup.setAttribute('aria-label', 'Camera');
+      const cameraButtons = new Map<CameraPreset, HTMLButtonElement>();
+      for (const preset of CAMERA_PRESETS) {
+        const b = el('button', { textContent: CAMERA_LABELS[preset], title: `${CAMERA_LABELS[preset]} view` });
+        b.dataset.preset = preset;
+        b.addEventListener('click', () => this.setCameraPreset(preset));
+        cameraButtons.set(preset, b);
+        cameraGroup.append(b);
+      }
+      cameras.append(cameraGroup);
+      const cameraSelect = el('select', { className: 'compact-select', title: 'Camera' });
+      cameraSelect.setAttribute('aria-label', 'Camera');
+      // Shown while the view is the reader's own orbit (no preset).
+      cameraSelect.append(el('option', { value: '', textContent: 'Camera', disabled: true }));
+      for (const preset of CAMERA_PRESETS)
+        cameraSelect.append(el('option', { value: preset, textContent: CAMERA_LABELS[preset] }));
+      cameraSelect.addEventListener('change', () => {
+        if (cameraSelect.value) this.setCameraPreset(cameraSelect.value as CameraPreset);
+      });
+      cameras.append(cameraSelect);
+      return { cameras, cameraButtons, cameraSelect };
+    }
+
+    /** Follows the player through its events, like any page script would. */
+    private refreshOnEvents(): void {
       const refreshTime = () => this.refreshTime();
       this.addEventListener('timeupdate', refreshTime);
       this.addEventListener('play', () => this.refreshPlay());
@@ -193,23 +220,6 @@ export function ControlsFeature<T extends PlayerConstructor<Needs>>(Base: T) {
       this.addEventListener('viewmodechange', () => this.refreshViews());
       this.addEventListener('viewmodeschange', () => this.refreshViews());
       this.addEventListener('camerachange', () => this.refreshCamera());
-
-      return {
-        transport,
-        views,
-        viewGroup,
-        viewSelect,
-        cameras,
-        cameraButtons,
-        cameraSelect,
-        play,
-        current,
-        total,
-        scrub,
-        frame,
-        speed,
-        loop,
-      };
     }
 
     private refreshAll(): void {

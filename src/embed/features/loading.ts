@@ -41,6 +41,7 @@ export interface LoadingApi {
   clear(): void;
 }
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function LoadingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class Loading extends Base implements LoadingApi {
     static override get observedAttributes(): string[] {

@@ -113,6 +113,7 @@ export function formatPlotList(list: readonly PlottedMuscle[]): string {
   return list.map((p) => (p.figure === 0 ? p.name : `${p.figure}:${p.name}`)).join(',');
 }
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function MusclesFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class Muscles extends Base implements MusclesApi {
     static override get observedAttributes(): string[] {

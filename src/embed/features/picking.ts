@@ -106,6 +106,7 @@ function samePick(a: PickDetail | null, b: PickDetail | null): boolean {
   return a === b || (!!a && !!b && a.figure === b.figure && a.layer === b.layer && a.name === b.name);
 }
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function PickingFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class Picking extends Base implements PickingApi {
     static override get observedAttributes(): string[] {

@@ -28,6 +28,7 @@ export interface PlaybackApi {
   loop: boolean;
 }
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function PlaybackFeature<T extends PlayerConstructor<SinewPlayerBase>>(Base: T) {
   abstract class Playback extends Base implements PlaybackApi {
     static override get observedAttributes(): string[] {

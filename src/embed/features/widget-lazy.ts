@@ -65,6 +65,7 @@ class SharedObserver {
 const nearZone = new SharedObserver(`${NEAR_MARGIN_PX}px`);
 const viewport = new SharedObserver('0px');
 
+// eslint-disable-next-line max-lines-per-function -- a mixin: the rule measures the class; its methods are held to the limit
 export function LazyFeature<T extends PlayerConstructor<Needs>>(Base: T) {
   abstract class Lazy extends Base implements LazyApi {
     static override get observedAttributes(): string[] {
