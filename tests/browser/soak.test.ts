@@ -85,6 +85,74 @@ const RECORDINGS: ReadonlyArray<[RecordFormat, 'auto' | 'ffmpeg']> = [
 const REC = { fps: 24, width: 320, height: 180, seconds: 0.25 } as const;
 /** Least motion in a video recording: the frames' mean change from the one before (0-255), summed. */
 const MIN_MOTION = 0.5;
+/**
+ * How long one step of a round (a recording, its decoding, a load, the settling) may take before the
+ * soak fails naming it. Each takes 0.1-10 s here; a step that never ends must fail with its name and
+ * what the players were doing, not run silently into the test's timeout.
+ */
+const STEP_MS = 90_000;
+/** How long the page may take to answer the diagnosis of a stalled step before it is called busy. */
+const DIAGNOSE_MS = 10_000;
+
+/**
+ * Each page-side step writes where it is to window.__soakAt before each of its awaits, so a stalled
+ * step's message says which await it is in. Plain JS for the page (no helper names for tsx to wrap).
+ */
+const STATE_SCRIPT = `
+window.__soakAt = '';
+window.__soakState = async () => {
+  const players = [];
+  for (const p of document.querySelectorAll('sinew-player')) {
+    const settled = await Promise.race([
+      p.whenViewSettled().then(() => true, () => true),
+      new Promise((resolve) => setTimeout(() => resolve(false), 0)),
+    ]);
+    const m = p.muscleLayer?.(0);
+    players.push(
+      (p.id || 'player') + ': ' + p.figures.length + ' figures, view ' + p.view + (settled ? '' : ' (layers pending)') +
+        (p.paused ? ', paused' : ', playing') + (p.recording ? ', RECORDING' : '') +
+        (p.rendererActive ? ', renderer active' : '') + ', ' + p.framesRendered + ' frames drawn' +
+        (m ? ', muscles shown ' + m.framesShown + (m.client.running ? ' (one in flight)' : '') : ''),
+    );
+  }
+  return (window.__soakAt ? 'at ' + window.__soakAt + '; ' : '') + players.join('; ');
+};
+`;
+
+/** `work`'s outcome, or `late()`'s when `work` has not settled within `ms`. */
+async function within<T>(work: Promise<T>, ms: number, late: () => Promise<T>): Promise<T> {
+  let timer: ReturnType<typeof setTimeout> | undefined;
+  const timeout = new Promise<T>((resolve, reject) => {
+    timer = setTimeout(() => void late().then(resolve, reject), ms);
+  });
+  try {
+    return await Promise.race([work, timeout]);
+  } finally {
+    clearTimeout(timer);
+  }
+}
+
+/** What every frame's players are doing (for a stalled step's message); a page too busy to answer says so. */
+async function playersState(page: Page): Promise<string> {
+  const parts = await Promise.all(
+    page.frames().map(async (f) => {
+      const where = f === page.mainFrame() ? 'page' : 'app';
+      const state = f
+        .evaluate(() => (window as unknown as { __soakState: () => Promise<string> }).__soakState())
+        .catch((e: unknown) => `unreadable (${String(e)})`);
+      const busy = async () => `no answer within ${DIAGNOSE_MS / 1000} s (its main thread is busy)`;
+      return `${where} ${await within(state, DIAGNOSE_MS, busy)}`;
+    }),
+  );
+  return parts.join(' | ');
+}
+
+/** Runs one step of the soak, failing after STEP_MS with `what` and the players' state (see STEP_MS). */
+function step<T>(page: Page, what: string, work: () => Promise<T>): Promise<T> {
+  return within(work(), STEP_MS, async () => {
+    throw new Error(`soak: ${what} did not finish within ${STEP_MS / 1000} s. ${await playersState(page)}`);
+  });
+}
 
 /**
  * Run in every frame before its scripts (plain JS: no helper names for tsx to wrap):
@@ -264,51 +332,61 @@ async function usePlayer(frame: Frame, selector: string, round: number): Promise
   // warm-up has every format and both the app and the widgets see every format, view and colour.
   const turn = round + Math.floor(round / APP_EVERY);
   const [format, encoder] = RECORDINGS[turn % RECORDINGS.length];
-  const got = await frame.evaluate(
-    async ({ selector, view, colour, format, encoder, rec, scrub }) => {
-      const p = document.querySelector(selector) as HTMLElementTagNameMap['sinew-player'];
-      p.play();
-      p.seek(p.duration * scrub);
-      p.view = view;
-      p.muscleColor = colour;
-      p.seek(p.duration * (1 - scrub));
-      p.pause();
-      const from = Math.min(p.duration - rec.seconds, p.duration * scrub);
-      const blob = await p.record({
+  const view = VIEWS[round % VIEWS.length];
+  const what = `round ${round}: the ${format} recording of ${selector} in the ${view} view`;
+  const got = await step(frame.page(), what, () =>
+    frame.evaluate(
+      async ({ selector, view, colour, format, encoder, rec, scrub }) => {
+        const at = (where: string) => ((window as unknown as { __soakAt: string }).__soakAt = `${selector} ${where}`);
+        const p = document.querySelector(selector) as HTMLElementTagNameMap['sinew-player'];
+        at('record()');
+        p.play();
+        p.seek(p.duration * scrub);
+        p.view = view;
+        p.muscleColor = colour;
+        p.seek(p.duration * (1 - scrub));
+        p.pause();
+        const from = Math.min(p.duration - rec.seconds, p.duration * scrub);
+        const blob = await p.record({
+          format,
+          encoder,
+          fps: rec.fps,
+          width: rec.width,
+          height: rec.height,
+          from,
+          to: from + rec.seconds,
+        });
+        at('reading the recording');
+        const w = window as unknown as {
+          __recordingBytes: (b: Blob) => Promise<string>;
+          __pngColours: (b: Blob) => Promise<{ width: number; height: number; colours: number }>;
+          __glLost: () => number;
+        };
+        const result = {
+          base64: await w.__recordingBytes(blob),
+          picture: format === 'png' ? await w.__pngColours(blob) : null,
+          lostContexts: w.__glLost(),
+        };
+        at('');
+        return result;
+      },
+      {
+        selector,
+        view,
+        colour: COLOURS[turn % COLOURS.length],
         format,
         encoder,
-        fps: rec.fps,
-        width: rec.width,
-        height: rec.height,
-        from,
-        to: from + rec.seconds,
-      });
-      const w = window as unknown as {
-        __recordingBytes: (b: Blob) => Promise<string>;
-        __pngColours: (b: Blob) => Promise<{ width: number; height: number; colours: number }>;
-        __glLost: () => number;
-      };
-      return {
-        base64: await w.__recordingBytes(blob),
-        picture: format === 'png' ? await w.__pngColours(blob) : null,
-        lostContexts: w.__glLost(),
-      };
-    },
-    {
-      selector,
-      view: VIEWS[round % VIEWS.length],
-      colour: COLOURS[turn % COLOURS.length],
-      format,
-      encoder,
-      rec: REC,
-      scrub: 0.2 + 0.6 * ((round * 0.37) % 1),
-    },
+        rec: REC,
+        scrub: 0.2 + 0.6 * ((round * 0.37) % 1),
+      },
+    ),
   );
-  const view = VIEWS[round % VIEWS.length];
   const { base64, lostContexts } = got;
   if (got.picture) return { format, round, view, base64, lostContexts, ...got.picture, frames: [] };
   // Every frame, decoded deterministically in the same page (see the file's head for why not a <video>).
-  const frames = await decodeVideoFrames(frame, new Uint8Array(Buffer.from(base64, 'base64')));
+  const frames = await step(frame.page(), `${what}: decoding it`, () =>
+    decodeVideoFrames(frame, new Uint8Array(Buffer.from(base64, 'base64'))),
+  );
   const first = frames[0] ?? { width: 0, height: 0 };
   const colours = Math.min(...frames.map((f) => f.colours));
   return { format, round, view, base64, lostContexts, width: first.width, height: first.height, colours, frames };
@@ -320,29 +398,33 @@ async function widgetRound(page: Page, k: number, round: number): Promise<RoundR
   await page.locator(`#${id}`).scrollIntoViewIfNeeded();
   await page.waitForFunction((id) => sinewPlayer(id).figures.length > 0, id, { timeout: 60_000 });
   const recording = await usePlayer(page.mainFrame(), `#${id}`, round);
-  const loads = await page.evaluate(
-    async ({ id, good }) => {
-      const p = sinewPlayer(id);
-      const before = p.figures[0].amcFile;
-      let badRefused = false;
-      p.addEventListener('error', (e) => e.preventDefault(), { once: true });
-      try {
-        await p.load({
-          asf: { name: 'bad.asf', text: ':bonedata\nbegin\nname x\n' },
-          amc: { name: 'bad.amc', text: '1\nroot 0 0 0\n' },
-        });
-      } catch {
-        badRefused = true;
-      }
-      const kept = p.figures.length === 1 && p.figures[0].amcFile === before;
-      let goodLoaded = true;
-      if (good) {
-        await p.load(good);
-        goodLoaded = p.figures.length === 1 && p.figures[0].amcFile === good.amc.split('/').pop();
-      }
-      return { badRefused, kept, goodLoaded };
-    },
-    { id, good: round % 2 === 0 ? GOOD_LOADS[(round >> 1) % GOOD_LOADS.length] : null },
+  const good = round % 2 === 0 ? GOOD_LOADS[(round >> 1) % GOOD_LOADS.length] : null;
+  const what = `round ${round}: #${id}'s bad load${good ? ` and its good load of ${good.amc}` : ''}`;
+  const loads = await step(page, what, () =>
+    page.evaluate(
+      async ({ id, good }) => {
+        const p = sinewPlayer(id);
+        const before = p.figures[0].amcFile;
+        let badRefused = false;
+        p.addEventListener('error', (e) => e.preventDefault(), { once: true });
+        try {
+          await p.load({
+            asf: { name: 'bad.asf', text: ':bonedata\nbegin\nname x\n' },
+            amc: { name: 'bad.amc', text: '1\nroot 0 0 0\n' },
+          });
+        } catch {
+          badRefused = true;
+        }
+        const kept = p.figures.length === 1 && p.figures[0].amcFile === before;
+        let goodLoaded = true;
+        if (good) {
+          await p.load(good);
+          goodLoaded = p.figures.length === 1 && p.figures[0].amcFile === good.amc.split('/').pop();
+        }
+        return { badRefused, kept, goodLoaded };
+      },
+      { id, good },
+    ),
   );
   return { where: id, recording, ...loads };
 }
@@ -372,31 +454,39 @@ async function appRound(page: Page, frame: Frame, round: number): Promise<RoundR
  */
 async function settle(page: Page, frame: Frame): Promise<void> {
   await page.evaluate(() => window.scrollTo(0, 0));
-  await frame.evaluate(
-    async ({ views, colours }) => {
-      const p = sinewPlayer();
-      p.pause();
-      p.seek(0);
-      for (const view of views) {
-        p.view = view;
-        // Bones and muscles are built in the background: draw each view once its layers exist and
-        // its muscles have shown a frame, so both measurements see the same objects.
+  await step(page, 'settling the app for a measurement', () =>
+    frame.evaluate(
+      async ({ views, colours }) => {
+        const at = (where: string) => ((window as unknown as { __soakAt: string }).__soakAt = `settle: ${where}`);
+        const p = sinewPlayer();
+        p.pause();
+        p.seek(0);
+        for (const view of views) {
+          p.view = view;
+          // Bones and muscles are built in the background: draw each view once its layers exist and
+          // its muscles have shown a frame, so both measurements see the same objects.
+          at(`the ${view} view's layers`);
+          await p.whenViewSettled();
+          p.capturePixels();
+          const muscles = p.muscleLayer(0);
+          at(`the ${view} view's muscles`);
+          while (muscles && !(muscles.framesShown > 0 && !muscles.client.running)) await animationFrames(1);
+          for (const colour of colours) {
+            p.muscleColor = colour;
+            p.capturePixels();
+          }
+        }
+        p.view = 'skeleton';
+        p.muscleColor = 'off';
+        at("the skeleton view's layers, last");
         await p.whenViewSettled();
         p.capturePixels();
-        const muscles = p.muscleLayer(0);
-        while (muscles && !(muscles.framesShown > 0 && !muscles.client.running)) await animationFrames(1);
-        for (const colour of colours) {
-          p.muscleColor = colour;
-          p.capturePixels();
-        }
-      }
-      p.view = 'skeleton';
-      p.muscleColor = 'off';
-      await p.whenViewSettled();
-      p.capturePixels();
-      await untilSteady(() => p.framesRendered);
-    },
-    { views: VIEWS, colours: COLOURS },
+        at('the app to stop drawing');
+        await untilSteady(() => p.framesRendered);
+        at('');
+      },
+      { views: VIEWS, colours: COLOURS },
+    ),
   );
   await page.waitForFunction(
     () => [...document.querySelectorAll('sinew-player')].every((p) => !p.rendererActive),
@@ -459,7 +549,7 @@ describe(`soak: the app and ${WIDGETS} lazy widgets, ${Math.round(SOAK_MS / 1000
       const s = await app.open('soak.html', {
         pages: { 'soak.html': soakPage() },
         viewport: { width: 800, height: 600 },
-        initScript: INSTRUMENT + DECODE_SCRIPT,
+        initScript: INSTRUMENT + DECODE_SCRIPT + STATE_SCRIPT,
       });
       const cdp = await s.context.newCDPSession(s.page);
       const heapMb = async (): Promise<number> => {
