@@ -114,13 +114,15 @@ export function createFramePaths(): FramePath[] {
   const skinFit = skinFitted;
   const skin = createSkinPose(skinFit);
   const dq = new Float32Array(skin.dq.length);
-  const ringsAt = (i: number): Float32Array => Float32Array.from(muscles.evaluate(worlds[i], muscleFrame).rings);
+  const metricsAt = (i: number): Float32Array => muscles.evaluate(worlds[i], muscleFrame).metrics.slice();
   const bulge = skinBulgeAtRest(
     skinFit,
-    muscles.evaluate(updateBodyPose(bodyFit, rest, bodyPose).matrices, muscleFrame).rings,
+    muscles.evaluate(updateBodyPose(bodyFit, rest, bodyPose).matrices, muscleFrame),
     system.elements.length,
   );
-  const rings = Array.from({ length: BULGE_FRAMES }, (_, i) => ringsAt(Math.floor((i * MUSCLE_FRAMES) / BULGE_FRAMES)));
+  const metrics = Array.from({ length: BULGE_FRAMES }, (_, i) =>
+    metricsAt(Math.floor((i * MUSCLE_FRAMES) / BULGE_FRAMES)),
+  );
 
   return [
     {
@@ -170,13 +172,13 @@ export function createFramePaths(): FramePath[] {
       step: (k) => poseDualQuats(poses[k % n], skinFit.bindRotations, skinFit.bindOffsets, skeleton.boneCount, dq),
     },
     { name: 'skin joint pushes', frames: 20000, step: (k) => setSkinVolume(skinFit.volume, poses[k % n]) },
-    { name: 'skin bulge values', frames: 2000, step: (k) => setBulge(bulge, rings[k % BULGE_FRAMES]) },
+    { name: 'skin bulge values', frames: 2000, step: (k) => setBulge(bulge, metrics[k % BULGE_FRAMES]) },
     { name: 'skin deform CPU reference', frames: 200, step: (k) => updateSkinPose(skinFit, poses[k % n], skin) },
     {
       name: 'skin deform CPU with bulge',
       frames: 200,
       step: (k) => {
-        setBulge(bulge, rings[k % BULGE_FRAMES]);
+        setBulge(bulge, metrics[k % BULGE_FRAMES]);
         updateSkinPose(skinFit, poses[k % n], skin, bulge);
       },
     },

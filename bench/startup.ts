@@ -4,6 +4,10 @@
 //                                           browser contexts (cold cache)
 //   js before first frame gzip (app|widget) KB of JavaScript the page had requested by then
 //                                           (modules, chunks, workers), gzip -6 of the built files
+//   startup skin ready (app)                ms from navigation start to the first frame the app
+//                                           drew in the skin view (a link's #view=skin) with its
+//                                           layer built: the skin fitted and bound to the muscles;
+//                                           median of ROUNDS cold contexts
 //   startup 3 players first frames          ms until all three players of dist/examples/ drew
 //   copy webgl to 2d WxH                    ms per frame to copy a player's WebGL canvas into a 2D
 //                                           canvas (what one renderer shared by all players would
@@ -91,6 +95,35 @@ async function firstFrame(
   }
 }
 
+/**
+ * Page side: resolves with performance.now() at the first frame drawn once the first player has a
+ * clip and its view's layers are all built (whenViewSettled: for the skin, its fit and its binding
+ * to the muscles, which needs the bone fields and the muscles' rest frame).
+ */
+const SKIN_READY_PROBE = `new Promise((resolve) => {
+  const check = async () => {
+    const p = document.querySelector('sinew-player');
+    if (!p || p.figures.length === 0) return requestAnimationFrame(check);
+    await p.whenViewSettled();
+    const drawn = p.framesRendered;
+    const drew = () => (p.framesRendered > drawn ? resolve(performance.now()) : requestAnimationFrame(drew));
+    requestAnimationFrame(drew);
+  };
+  check();
+})`;
+
+/** Milliseconds from navigation to the skin view drawn whole (SKIN_READY_PROBE), in a cold context. */
+async function skinReady(browser: Browser, url: string): Promise<number> {
+  const context = await browser.newContext({ viewport: VIEWPORT });
+  try {
+    const page = await context.newPage();
+    await page.goto(url);
+    return await page.evaluate<number>(SKIN_READY_PROBE);
+  } finally {
+    await context.close();
+  }
+}
+
 export async function startupBenchSuite(log: (line: string) => void = () => {}): Promise<BenchRecord[]> {
   const outDir = await mkdtemp(join(tmpdir(), 'sinew-startup-'));
   const out: BenchRecord[] = [];
@@ -129,6 +162,11 @@ export async function startupBenchSuite(log: (line: string) => void = () => {}):
       await gzipKB(outDir, app[0].js, origin),
       `${new Set(app[0].js).size} files`,
     );
+
+    // The app opened on a link to the skin view: everything the body needs, downloaded and built.
+    const skin: number[] = [];
+    for (let r = 0; r < ROUNDS; r++) skin.push(await skinReady(browser, `${base}#view=skin`));
+    add('startup skin ready (app)', 'ms', median(skin), `rounds ${skin.map((t) => t.toFixed(0)).join(', ')}`);
 
     // The widget: a page that imports dist/sinew-player.js, one player of the same size and clip.
     const widgetPage = `<!doctype html><html><head><meta charset="utf-8"><style>body{margin:0}</style>
