@@ -197,7 +197,16 @@ describe('share links', () => {
       .toMatch(/&cam=orbit:-?[\d.]+,[\d.-]+,[\d.]+,[\d.-]+,[\d.-]+,[\d.-]+&loop=/);
     // The user edits the fragment: it is applied to the player.
     await page.evaluate(() => (location.hash = '#t=0.75&speed=0.25&view=sticks&cam=front'));
-    await expect.poll(async () => (await readState(page)).view, { timeout: 3000 }).toBe('sticks');
+    // The view is set at once, the preset a frame later (after the new time is posed): wait for both.
+    await expect
+      .poll(
+        async () => {
+          const { view, preset } = await readState(page);
+          return { view, preset };
+        },
+        { timeout: 10000 },
+      )
+      .toEqual({ view: 'sticks', preset: 'front' });
     const state = await readState(page);
     expect(state).toMatchObject({ t: 0.75, paused: true, speed: 0.25, preset: 'front' });
     // Loading another sample rewrites the query too, so a reload shows what is on screen.
