@@ -20,6 +20,10 @@ export default defineConfig({
           environment: 'node',
           testTimeout: 120_000,
           hookTimeout: 120_000,
+          // A poll waits for a state the page reaches after events, renders or a worker's reply;
+          // on a loaded machine with software WebGL that takes seconds, not Vitest's default 1 s.
+          // A poll that passes returns as soon as it does, so only a failure waits this long.
+          expect: { poll: { timeout: 15_000 } },
           fileParallelism: false,
         },
       },

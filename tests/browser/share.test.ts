@@ -179,13 +179,13 @@ describe('share links', () => {
       p.loopRange = [1.5, 6];
     });
     await expect
-      .poll(() => page.evaluate(() => location.hash), { timeout: 3000 })
+      .poll(() => page.evaluate(() => location.hash))
       .toBe('#t=3.2&speed=2&view=markers&cam=top&loop=1.5-6&color=off');
     expect(await page.evaluate(() => [location.search, history.length])).toEqual(['?clip=60_01&lang=en', entries]);
     // Playing: the address holds no time (it would change every frame), still one history entry.
     await page.evaluate(() => sinewPlayer().play());
     await expect
-      .poll(() => page.evaluate(() => location.hash), { timeout: 3000 })
+      .poll(() => page.evaluate(() => location.hash))
       .toBe('#speed=2&view=markers&cam=top&loop=1.5-6&color=off');
     expect(await page.evaluate(() => history.length)).toBe(entries);
     // An arrow key turns the view: the preset gives way to the orbit's numbers.
@@ -193,19 +193,16 @@ describe('share links', () => {
     await page.locator('body').click({ position: { x: 5, y: 5 } });
     await page.keyboard.press('ArrowLeft');
     await expect
-      .poll(() => page.evaluate(() => location.hash), { timeout: 3000 })
+      .poll(() => page.evaluate(() => location.hash))
       .toMatch(/&cam=orbit:-?[\d.]+,[\d.-]+,[\d.]+,[\d.-]+,[\d.-]+,[\d.-]+&loop=/);
     // The user edits the fragment: it is applied to the player.
     await page.evaluate(() => (location.hash = '#t=0.75&speed=0.25&view=sticks&cam=front'));
     // The view is set at once, the preset a frame later (after the new time is posed): wait for both.
     await expect
-      .poll(
-        async () => {
-          const { view, preset } = await readState(page);
-          return { view, preset };
-        },
-        { timeout: 10000 },
-      )
+      .poll(async () => {
+        const { view, preset } = await readState(page);
+        return { view, preset };
+      })
       .toEqual({ view: 'sticks', preset: 'front' });
     const state = await readState(page);
     expect(state).toMatchObject({ t: 0.75, paused: true, speed: 0.25, preset: 'front' });
@@ -214,9 +211,7 @@ describe('share links', () => {
       document.querySelector<HTMLButtonElement>('#samples-button')!.click();
       document.querySelector<HTMLButtonElement>('[data-sample="salsa-couple"]')!.click();
     });
-    await expect
-      .poll(() => page.evaluate(() => location.search), { timeout: 5000 })
-      .toBe('?clip=60_01&clip=61_01&lang=en');
+    await expect.poll(() => page.evaluate(() => location.search)).toBe('?clip=60_01&clip=61_01&lang=en');
     s.expectClean();
   });
 

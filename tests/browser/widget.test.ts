@@ -110,7 +110,7 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
     await waitLoaded(s, 'a');
     await s.page.waitForFunction(() => !sinewPlayer('a').paused);
     await s.page.evaluate(() => window.scrollTo(0, 2500));
-    await s.page.waitForFunction(() => sinewPlayer('a').paused, null, { timeout: 5000 });
+    await s.page.waitForFunction(() => sinewPlayer('a').paused);
     const off = await s.page.evaluate(async () => {
       const p = sinewPlayer('a');
       await untilSteady(() => p.framesRendered); // the frame that shows the paused pose may still be on its way
@@ -122,7 +122,7 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
     expect(off).toEqual({ advanced: 0, drawn: 0 });
     expect((await events(s, 'a')).pause).toBe(1);
     await s.page.evaluate(() => window.scrollTo(0, 0));
-    await s.page.waitForFunction(() => !sinewPlayer('a').paused, null, { timeout: 5000 });
+    await s.page.waitForFunction(() => !sinewPlayer('a').paused);
     // A player the reader paused stays paused when it comes back.
     await s.page.evaluate(() => sinewPlayer('a').pause());
     // The visibility observer reports within a frame or two of a scroll; 10 frames each way.
@@ -401,7 +401,7 @@ describe('<sinew-player> from dist/sinew-player.js', () => {
       alt: '',
     });
     await expect
-      .poll(() => s.page.evaluate(() => sinewPlayer('a').cameraOrbit), { timeout: 5000 })
+      .poll(() => s.page.evaluate(() => sinewPlayer('a').cameraOrbit))
       .toMatchObject({
         azimuthDeg: expect.closeTo(30, 1),
         elevationDeg: expect.closeTo(10, 1),
