@@ -70,7 +70,9 @@ export function createMuscleEvaluator(system: MuscleSystem): MuscleEvaluator {
   };
   const shapes = createShapeEvaluator(
     system.set,
-    system.bones ? { scale: system.scale, bones: system.bones } : { scale: system.scale },
+    system.bones
+      ? { scale: system.scale, origins: system.origins, bones: system.bones }
+      : { scale: system.scale, origins: system.origins },
   );
   let last: MusclePaths | null = null;
   return {

@@ -9,6 +9,7 @@ import type { BodyModel } from '../anatomy/body-model.ts';
 import { type BoneContact, createBoneContact } from './bone-contact.ts';
 import type { BoneField } from './bone-field.ts';
 import { createMuscleSet, type MuscleInfo, type MuscleSet, PARAM, PARAM_STRIDE } from './muscle-set.ts';
+import { originAreas } from './origin-areas.ts';
 
 export interface MuscleSystem {
   /** The muscles in the model's actuator order (= set.muscles). */
@@ -21,6 +22,8 @@ export interface MuscleSystem {
   restLengths: Float64Array;
   /** Floats of one frame's input: the body pose's matrices (16 per body). */
   inputLength: number;
+  /** Per muscle: its origin area (origin-areas.ts, ORIGIN_STRIDE floats; on the bones when they are given). */
+  origins: Float64Array;
   /** The bones the single muscles' bellies lie on (absent: no bone field given, round bellies). */
   bones?: BoneContact;
 }
@@ -58,6 +61,7 @@ export function createMuscleSystem(model: BodyModel, scales?: ArrayLike<number>,
     scale,
     restLengths,
     inputLength: 16 * model.bodies.length,
+    origins: originAreas(model, set, bones),
   };
   if (bones) system.bones = createBoneContact(model, set, bones);
   return system;

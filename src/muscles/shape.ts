@@ -15,6 +15,13 @@
 //   The belly is the rest of the path, L - TF (the fibre length reported is L - LT). If a pose would
 //   make the belly shorter than BELLY_MIN_SHARE of L0 the tendons give way instead (never seen in a
 //   valid pose; it keeps radii finite).
+// - Origin areas (origin-areas.ts: the vasti, arising along the femur above their paths' first
+//   sites): given the frame's body matrices, the belly starts at the top of the area O, on the straight
+//   line from O to the path's first site, fixed on that bone; the fleshy origin carries no tendon, the
+//   whole free tendon is at the insertion ("The tendons of the different portions of the Quadriceps
+//   unite at the lower part of the thigh, so as to form a single strong tendon, which is inserted into
+//   the base of the patella": Gray's Anatomy, 1918, page 471). The actuator's length, fibres and strain
+//   stay the path's.
 // - Belly: BELLY_RINGS cross-sections evenly spaced in s between the tendons, at u = 0 .. 1. The
 //   cross-section radius is rho(u) = rT + x * g(u) over the tendon cord's radius rT, with the paper's
 //   profile g: the fusiform (and multi-belly) ellipsoid g = 2 sqrt(u (1 - u)) (its semi-axis
@@ -70,6 +77,7 @@ import {
   layOnBones,
 } from './bone-contact.ts';
 import { type MuscleSet, PARAM, PARAM_STRIDE, SHAPE_MODEL } from './muscle-set.ts';
+import { ORIGIN, ORIGIN_STRIDE } from './origin-areas.ts';
 import {
   BELLY_FIRST,
   BELLY_LAST,
@@ -237,6 +245,8 @@ function scaleConstants(set: MuscleSet, scale: ArrayLike<number> | undefined): S
 export interface ShapeEvaluatorOptions {
   /** Per muscle: the subject's size relative to the model (lengths x k, volumes x k^3). Default 1. */
   scale?: ArrayLike<number>;
+  /** Per muscle, ORIGIN_STRIDE floats: its origin area (origin-areas.ts; used with the frame's body matrices). */
+  origins?: ArrayLike<number>;
   /** The bones the single muscles' bellies lie on (bone-contact.ts). */
   bones?: BoneContact;
 }
@@ -262,8 +272,15 @@ interface ShapeWork {
   /** The fan's previous and next part per muscle (-1: none). */
   readonly prev: Int32Array;
   readonly next: Int32Array;
-  /** Arc position of each ring on the path. */
+  /** Arc position of each ring on the path (from the top of the origin area, where there is one). */
   readonly ringS: Float64Array;
+  /** Per muscle: the body of its origin area's top O (-1: none) and O in that body's frame (3 floats). */
+  readonly originBody: Int32Array;
+  readonly originAt: Float64Array;
+  /** Per muscle: the origin area's length |O - P1| at the subject's size (referenceRadii). */
+  readonly originLength: Float64Array;
+  /** The current muscle's O in the world (3 floats), then the origin line's length this frame (0: none). */
+  readonly origin: Float64Array;
   /**
    * Per muscle, the unit tangent of each of its rings, x y z (views of one buffer, RINGS * 3 floats
    * each): every muscle's are taken before any muscle's shape (allAxes), two muscles at a time.
@@ -323,10 +340,12 @@ function perMuscleTangents(n: number): Float64Array[] {
   return Array.from({ length: n }, (_, m) => all.subarray(m * RINGS_ * 3, (m + 1) * RINGS_ * 3));
 }
 
-function createShapeWork(set: MuscleSet, scale: ArrayLike<number> | undefined, bones?: BoneContact): ShapeWork {
+function createShapeWork(set: MuscleSet, options: ShapeEvaluatorOptions): ShapeWork {
+  const { scale, bones, origins } = options;
   const n = set.muscles.length;
   const params = set.params;
   const param = (m: number, field: number): number => params[m * PARAM_STRIDE_ + field];
+  const origin = (m: number, field: number): number => (origins ? origins[m * ORIGIN_STRIDE + field] : -1);
   const profile = profileTable();
   return {
     n,
@@ -342,6 +361,14 @@ function createShapeWork(set: MuscleSet, scale: ArrayLike<number> | undefined, b
     prev: Int32Array.from(set.muscles, (_, m) => param(m, P_PREV)),
     next: Int32Array.from(set.muscles, (_, m) => param(m, P_NEXT)),
     ringS: new Float64Array(RINGS_),
+    originBody: Int32Array.from(set.muscles, (_, m) => origin(m, ORIGIN.body)),
+    originAt: Float64Array.from({ length: 3 * n }, (_, i) =>
+      origins ? origin(Math.floor(i / 3), ORIGIN.x + (i % 3)) : 0,
+    ),
+    originLength: Float64Array.from(set.muscles, (_, m) =>
+      origin(m, ORIGIN.body) >= 0 ? origin(m, ORIGIN.length) * (scale ? scale[m] : 1) : 0,
+    ),
+    origin: new Float64Array(4),
     t: perMuscleTangents(n),
     fanHeads: Int32Array.from(
       set.muscles.flatMap((_, m) => (param(m, P_PREV) < 0 && param(m, P_NEXT) >= 0 ? [m] : [])),
@@ -370,7 +397,7 @@ function createShapeWork(set: MuscleSet, scale: ArrayLike<number> | undefined, b
 
 export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOptions = {}): ShapeEvaluator {
   const bones = options.bones;
-  const w = createShapeWork(set, options.scale, bones);
+  const w = createShapeWork(set, options);
   referenceRadii(w);
   const n = w.n;
   const memo = w.contactMemo;
@@ -380,7 +407,7 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
     evaluateOptions?: ShapeOptions,
     world?: ArrayLike<number>,
   ): ShapeFrame {
-    for (let m = 0; m < n; m++) centres(w, paths, m, out);
+    for (let m = 0; m < n; m++) centres(w, paths, m, out, world);
     for (let m = 0; m < n; m++) if (w.model[m] !== FUSIFORM) bellySegments(w.segments, out.rings, m);
     const contact = bones && world && memo ? bones : null;
     if (contact && world && memo) contactFrame_(contact, memo, world);
@@ -412,9 +439,13 @@ export function createShapeEvaluator(set: MuscleSet, options: ShapeEvaluatorOpti
   return { set, evaluate, contactCounts: memo ? memo.counts : null };
 }
 
-/** Arc positions of muscle m's rings into ringS, on a polyline of length Lp; returns 1 when the belly was clamped. */
+/**
+ * Arc positions of muscle m's rings into ringS, on a polyline of length Lp after its origin line
+ * (w.origin[3], 0 without one); returns 1 when the belly was clamped.
+ */
 function ringArcs(w: ShapeWork, m: number, L: number, Lp: number): number {
   const { c, ringS } = w;
+  const area = w.origin[3];
   const ratio = L > 0 ? Lp / L : 1;
   let tendon = c.freeTendon[m];
   const minBelly = BELLY_MIN_SHARE * c.fibre[m];
@@ -424,23 +455,51 @@ function ringArcs(w: ShapeWork, m: number, L: number, Lp: number): number {
     clamped = 1;
   }
   const row = w.profileRow[m];
-  const t0 = (row === CONE ? 0 : row === CONE_FROM_END ? tendon : tendon / 2) * ratio;
+  const t0 = (area > 0 || row === CONE ? 0 : row === CONE_FROM_END ? tendon : tendon / 2) * ratio;
   const t1 = tendon * ratio - t0;
+  const end = area + Lp;
   for (let k = 0; k < TENDON_SEGMENTS_; k++) {
     ringS[k] = (t0 * k) / TENDON_SEGMENTS_;
-    ringS[RINGS_ - 1 - k] = Lp - (t1 * k) / TENDON_SEGMENTS_;
+    ringS[RINGS_ - 1 - k] = end - (t1 * k) / TENDON_SEGMENTS_;
   }
-  const belly = Lp - t0 - t1;
+  const belly = end - t0 - t1;
   for (let k = 0; k < BELLY_RINGS_; k++) ringS[BELLY_FIRST_ + k] = t0 + (belly * k) / (BELLY_RINGS_ - 1);
   return clamped;
 }
 
-/** Centres of muscle m's rings on its path; metrics length / fibre / strain / clamped. */
-function centres(w: ShapeWork, paths: MusclePaths, m: number, out: ShapeFrame): void {
+/**
+ * The top of muscle m's origin area in the world into w.origin and the origin line's length to the
+ * path's first point (at 3 * first) into w.origin[3]: 0 without an area or without the frame's world.
+ */
+function originLine(w: ShapeWork, m: number, pts: ArrayLike<number>, first: number, world?: ArrayLike<number>): void {
+  const o = w.origin;
+  const body = w.originBody[m];
+  o[3] = 0;
+  if (body < 0 || !world) return;
+  // bodyPoint (model-fk.ts) written out: its float arguments would be boxed in a call not inlined.
+  const px = w.originAt[3 * m];
+  const py = w.originAt[3 * m + 1];
+  const pz = w.originAt[3 * m + 2];
+  const b = 16 * body;
+  o[0] = world[b] * px + world[b + 4] * py + world[b + 8] * pz + world[b + 12];
+  o[1] = world[b + 1] * px + world[b + 5] * py + world[b + 9] * pz + world[b + 13];
+  o[2] = world[b + 2] * px + world[b + 6] * py + world[b + 10] * pz + world[b + 14];
+  const x = pts[3 * first] - o[0];
+  const y = pts[3 * first + 1] - o[1];
+  const z = pts[3 * first + 2] - o[2];
+  o[3] = Math.sqrt(x * x + y * y + z * z);
+}
+
+/**
+ * Centres of muscle m's rings on its origin line (originLine) and path; metrics length / fibre /
+ * strain / clamped.
+ */
+function centres(w: ShapeWork, paths: MusclePaths, m: number, out: ShapeFrame, world?: ArrayLike<number>): void {
   const pts = paths.points;
   const tendon = w.tendonOf[m];
   const first = paths.start[tendon];
   const count = paths.count[tendon];
+  originLine(w, m, pts, first, world);
   if (count > w.segs.length) w.segs = new Float64Array(2 * count);
   const { ringS, segs } = w;
   let Lp = 0;
@@ -452,11 +511,21 @@ function centres(w: ShapeWork, paths: MusclePaths, m: number, out: ShapeFrame): 
   const L = paths.length ? paths.length[tendon] : Lp;
   const clamped = ringArcs(w, m, L, Lp);
   const rings = out.rings;
+  const origin = w.origin;
+  const area = origin[3];
   let seg = 0;
-  let segStart = 0;
+  let segStart = area;
   let segLength = count > 1 ? segs[0] : 0;
   for (let k = 0; k < RINGS_; k++) {
     const s = ringS[k];
+    if (s < area) {
+      const o = m * MUSCLE_STRIDE_ + k * RING_STRIDE_;
+      const f = s / area;
+      rings[o + R_CX] = origin[0] + (pts[3 * first] - origin[0]) * f;
+      rings[o + R_CY] = origin[1] + (pts[3 * first + 1] - origin[1]) * f;
+      rings[o + R_CZ] = origin[2] + (pts[3 * first + 2] - origin[2]) * f;
+      continue;
+    }
     while (seg < count - 2 && s > segStart + segLength) {
       segStart += segLength;
       seg++;
@@ -704,7 +773,8 @@ function radii(w: ShapeWork, out: ShapeFrame, m: number): void {
 /**
  * Each single muscle's radii at its reference length, the longest actuator length MuJoCo found
  * (PARAM.longestLength), into refRadius: the closed form of radii on a straight belly of that length
- * less the free tendon (kept to BELLY_MIN_SHARE of L0, as ringArcs does), its rings evenly spaced.
+ * less the free tendon (kept to BELLY_MIN_SHARE of L0, as ringArcs does) plus its origin area's line
+ * (origin-areas.ts), its rings evenly spaced.
  * There the belly is longest and thinnest; the bone contact takes its cross-section's shape at that
  * size (bone-contact.ts).
  */
@@ -712,7 +782,7 @@ function referenceRadii(w: ShapeWork): void {
   const { c, profile, refRadius, spacing } = w;
   for (let m = 0; m < w.n; m++) {
     if (w.model[m] !== FUSIFORM) continue;
-    const belly = Math.max(c.longest[m] - c.freeTendon[m], BELLY_MIN_SHARE * c.fibre[m]);
+    const belly = Math.max(c.longest[m] - c.freeTendon[m], BELLY_MIN_SHARE * c.fibre[m]) + w.originLength[m];
     spacing.fill(belly / (BELLY_RINGS_ - 1));
     solveProfile(w, m);
     const g0 = w.profileRow[m] * RINGS_;

@@ -30,6 +30,7 @@ import {
 } from '../../src/muscles/muscle-set.ts';
 import { REFERENCE_TOTAL_VOLUME } from '../../src/muscles/muscle-volumes.ts';
 import { describeMuscle } from '../../src/muscles/myo-names.ts';
+import { ORIGIN, ORIGIN_STRIDE } from '../../src/muscles/origin-areas.ts';
 import { createShapeEvaluator, type MusclePaths } from '../../src/muscles/shape.ts';
 import {
   BELLY_FIRST,
@@ -448,10 +449,92 @@ describe('muscle shapes on MuJoCo paths', () => {
   });
 });
 
-/** Most belly vertices of a vastus inside the femur (measured on subject 60 at rest: see below). */
-const VASTI_IN_FEMUR = 8;
+/**
+ * Most belly vertices of a vastus inside the femur per belly ring: a ring laid on the bone rests its
+ * inner edge on the surface (bone-contact.ts), the field's surface a hair off the mesh's, so its
+ * innermost vertex and at most one neighbour may lie just inside; a round ring through the bone has
+ * half its TUBE_SIDES there.
+ */
+const VASTI_IN_FEMUR_PER_RING = 2;
 
 describe('muscle bellies and the bones (subject 60 at rest, through the app chain)', () => {
+  it('starts the vasti in the upper third of the femur and swells them above its lower third', () => {
+    const subject = muscleSubject('60', '60.asf');
+    const { evaluator, frame, world, index } = muscleRig(subject);
+    const W = subject.place(subject.rest, world);
+    evaluator.evaluate(W, frame);
+    const along = new Map<string, [number, number]>();
+    for (const side of ['r', 'l']) {
+      // The femur's axis, hip centre (its body's origin) to knee centre (the tibia's).
+      const hip = new Float64Array(3);
+      const knee = new Float64Array(3);
+      bodyPoint(
+        W,
+        model.bodies.findIndex((b) => b.name === `femur_${side}`),
+        0,
+        0,
+        0,
+        hip,
+        0,
+      );
+      bodyPoint(
+        W,
+        model.bodies.findIndex((b) => b.name === `tibia_${side}`),
+        0,
+        0,
+        0,
+        knee,
+        0,
+      );
+      const axis = [0, 1, 2].map((c) => knee[c] - hip[c]);
+      const l2 = axis[0] ** 2 + axis[1] ** 2 + axis[2] ** 2;
+      /** Where ring k of muscle m lies along the femur: 0 at the hip, 1 at the knee. */
+      const fraction = (m: number, k: number) => {
+        const o = m * MUSCLE_STRIDE + k * RING_STRIDE;
+        return [0, 1, 2].reduce((sum, c) => sum + (frame.rings[o + RING.cx + c] - hip[c]) * axis[c], 0) / l2;
+      };
+      for (const base of ['vaslat', 'vasmed', 'vasint']) {
+        const m = index.get(`${base}_${side}`)!;
+        let thickest = BELLY_FIRST;
+        const area = (k: number) =>
+          frame.rings[m * MUSCLE_STRIDE + k * RING_STRIDE + RING.a] *
+          frame.rings[m * MUSCLE_STRIDE + k * RING_STRIDE + RING.b];
+        for (let k = BELLY_FIRST; k <= BELLY_LAST; k++) if (area(k) > area(thickest)) thickest = k;
+        along.set(`${base}_${side}`, [fraction(m, BELLY_FIRST), fraction(m, thickest)]);
+      }
+    }
+    // The vasti arise along the femur from the intertrochanteric line, the intermedius from its upper
+    // two-thirds (Gray's Anatomy, 1918, pages 470-471: origin-areas.ts), so a belly starts in the
+    // upper third; from there to the patella, at the knee, its middle (the ellipsoid's thickest) lies
+    // above the lower third. Measured (lateralis, medialis, intermedius): the bellies start at 0.13
+    // (the lesser trochanter's level), the thickest rings at 0.52, 0.53 and 0.52, both sides; on
+    // MyoSuite's paths alone they started at 0.56, 0.59 and 0.57 (their first sites at 0.46, 0.52 and
+    // 0.48) and swelled at 0.79 to 0.85 of the femur, a ball over the knee.
+    // Only the vasti have origin areas, each side's the mirror of the other's (z -> -z, body frame).
+    const origins = subject.system.origins;
+    subject.system.elements.forEach((e, m) => {
+      const o = m * ORIGIN_STRIDE;
+      expect(origins[o + ORIGIN.body] >= 0, e.name).toBe(along.has(e.name));
+      if (e.side !== 'r' || !along.has(e.name)) return;
+      const l = index.get(e.name.replace(/_r$/, '_l'))! * ORIGIN_STRIDE;
+      for (const [c, sign] of [
+        [ORIGIN.x, 1],
+        [ORIGIN.y, 1],
+        [ORIGIN.z, -1],
+        [ORIGIN.length, 1],
+      ] as const)
+        expect(origins[l + c], e.name).toBeCloseTo(sign * origins[o + c], 4);
+    });
+    for (const [name, [start, thickest]] of along) {
+      expect(start, name).toBeLessThan(1 / 3);
+      expect(thickest, name).toBeLessThan(2 / 3);
+      const [side, mirror] = name.endsWith('_r') ? ['_r', '_l'] : ['_l', '_r'];
+      const other = along.get(name.replace(side, mirror))!;
+      expect(start, name).toBeCloseTo(other[0], 2);
+      expect(thickest, name).toBeCloseTo(other[1], 2);
+    }
+  });
+
   it('keeps most belly vertices out of the bone meshes', () => {
     const bones = decodeAnatomyAsset<BonesHeader>(readFileSync(join(ROOT, 'public/anatomy/myosuite-bones.bin')));
     const subject = muscleSubject('60', '60.asf');
@@ -489,25 +572,27 @@ describe('muscle bellies and the bones (subject 60 at rest, through the app chai
     const tube = new Float64Array(3 * TUBE_VERTICES);
     const share = new Map<string, number>();
     const femur = (side: string): number => bones.header.meshes.findIndex((mesh) => mesh.name === `femur_${side}`);
-    const inFemur = new Map<string, number>();
+    const inFemur = new Map<string, number[]>();
     let inside = 0;
     let total = 0;
     subject.system.elements.forEach((e, m) => {
       tubePositions(frame.rings, m, e.side === 'l', tube);
       let k = 0;
-      let f = 0;
+      const f = new Array<number>(BELLY_RINGS).fill(0);
       const first = BELLY_FIRST * TUBE_SIDES;
       const end = (BELLY_LAST + 1) * TUBE_SIDES;
       for (let v = first; v < end; v++) {
         if (inBone(tube[3 * v], tube[3 * v + 1], tube[3 * v + 2])) k++;
-        if (meshes[femur(e.side)].inside.contains(tube[3 * v], tube[3 * v + 1], tube[3 * v + 2])) f++;
+        if (meshes[femur(e.side)].inside.contains(tube[3 * v], tube[3 * v + 1], tube[3 * v + 2]))
+          f[Math.floor((v - first) / TUBE_SIDES)]++;
       }
       share.set(e.name, k / (end - first));
       inFemur.set(e.name, f);
       inside += k;
       total += end - first;
     });
-    // Measured: 5.05 % of all 69888 belly vertices (5.16 % while a single muscle's rings on a bone
+    // Measured: 5.12 % of all 69888 belly vertices (5.05 % before the vasti's origin areas laid their
+    // whole bellies along the femur: origin-areas.ts; 5.16 % while a single muscle's rings on a bone
     // were flattened at their own size, not in the shape of its longest length: bone-contact.ts;
     // 5.20 % before the ulnae and tibiae were closed at build time, 5.21 % before the humeri and
     // pelvis: mesh-repair.ts; 5.23 % while the bone fields' sign was one ray's parity, which marked
@@ -525,11 +610,12 @@ describe('muscle bellies and the bones (subject 60 at rest, through the app chai
     // 32 / 168 right, 24 / 168 left (57 and 61 before its measured aponeurosis shortened its belly).
     expect(inside / total).toBeLessThan(0.054);
     for (const side of ['r', 'l']) expect(share.get(`BIClong_${side}`)).toBeLessThan(0.2);
-    // The vasti lie on the femur (round: lateralis, medialis, intermedius 14, 24 and 19 of their 168
-    // belly vertices in it on the right, 14, 24, 20 on the left; on their bones 6, 3, 3 and 7, 3, 3;
-    // 3, 3, 5 and 4, 2, 5 while flattened at their own size).
+    // The vasti lie on the femur along their origin areas (origin-areas.ts): lateralis, medialis,
+    // intermedius 9, 9 and 13 of their 168 belly vertices in it, both sides, at most 1, 1 and 2 per
+    // ring; round, 10, 18 and 31, up to 6, 6 and 7 in a ring (the top ring's centre is on the bone).
+    // Before the origin areas, on their bones 6, 3, 3 (7, 3, 3 left), round 14, 24 and 19.
     for (const name of ['vaslat_r', 'vasmed_r', 'vasint_r', 'vaslat_l', 'vasmed_l', 'vasint_l'])
-      expect(inFemur.get(name), name).toBeLessThanOrEqual(VASTI_IN_FEMUR);
+      for (const count of inFemur.get(name)!) expect(count, name).toBeLessThanOrEqual(VASTI_IN_FEMUR_PER_RING);
     // Short flat muscles lie flattened on their bones, not as balls: round, the anconeus is 2.32 cm
     // thick (b) on a 2.3 cm path, the pronator quadratus 2.08 cm on 2.9 cm. At rest both are near
     // their shortest (elbow straight, forearm turned), so they have swollen from the shape they have
