@@ -43,7 +43,7 @@
 //
 // Skipping samples that cannot touch (exactly the result of sampling every time): per muscle-body
 // pair and belly ring, ContactMemo keeps the body-frame point p0 of its last full sample, a lower
-// bound F0 of the distance there and the Lipschitz constant K of the field around it
+// bound F0 of the distance there and the square of the Lipschitz constant K of the field around it
 // (bone-field-bounds.ts: valid within FieldBounds.radius of p0; beyond it the grid's largest K,
 // FieldBounds.slopes). While F0 - K |p - p0| at the ring's point p is beyond the ring's reach r / s
 // (by SKIP_MARGIN, for rounding), the ring cannot reach that bone and its sample is skipped. The
@@ -90,7 +90,7 @@ export interface BoneContact {
   readonly used: Int32Array;
 }
 
-/** Floats per muscle-body pair and belly ring in ContactMemo.last: the body-frame point, the distance's bound, K. */
+/** Floats per muscle-body pair and belly ring in ContactMemo.last: the body-frame point, the distance's bound, K^2. */
 const LAST_STRIDE = 5;
 
 /**
@@ -233,7 +233,9 @@ export function layOnBones(
     slots[CENTRE + 3 * k + 1] = rings[o + R_CX + 1];
     slots[CENTRE + 3 * k + 2] = rings[o + R_CX + 2];
     slots[CONTACT_SHIFT + k] = 0;
-    for (let i = SUM + SUMS * k; i < SUM + SUMS * (k + 1); i++) slots[i] = 0;
+    // Its SUMS = 5 sums written out: a loop of five stores made layOnBones 3 % slower (node, measured).
+    const sum = SUM + SUMS * k;
+    slots[sum] = slots[sum + 1] = slots[sum + 2] = slots[sum + 3] = slots[sum + 4] = 0;
   }
   // Bone by bone, every ring (each body's matrix read once), the rings' sums in bone order.
   for (let i = contact.first[m]; i < contact.first[m + 1]; i++) pairContact(contact, memo, slots, world, i);
@@ -303,6 +305,7 @@ function pairContact(
   const radius2 = bounds.radius * bounds.radius;
   const g = contact.grids[i];
   const slope = bounds.slopes[g];
+  const slope2 = slope * slope;
   const b = contact.bodies[i];
   const w = 16 * b;
   // Body frame of a similarity s R: p = R^T (c - T) / s, i.e. column . (c - T) / s^2.
@@ -322,6 +325,7 @@ function pairContact(
   const Ty = world[w + 13];
   const Tz = world[w + 14];
   let skipped = 0;
+  let taken = 0;
   for (let k = 0, at = i * BELLY_RINGS_ * LAST_STRIDE; k < BELLY_RINGS_; k++, at += LAST_STRIDE) {
     const r = slots[RADIUS + k];
     if (!(r > 0)) continue;
@@ -333,16 +337,18 @@ function pairContact(
     const py = (m4 * dx + m5 * dy + m6 * dz) * inv;
     const pz = (m8 * dx + m9 * dy + m10 * dz) * inv;
     const reach = r * invS;
-    const ex = px - last[at];
-    const ey = py - last[at + 1];
-    const ez = pz - last[at + 2];
-    // F0 - K |p - p0| >= reach + SKIP_MARGIN, squared (no root): clear >= 0 and K^2 |p - p0|^2 <= clear^2.
-    const moved2 = ex * ex + ey * ey + ez * ez;
+    // F0 - K |p - p0| >= reach + SKIP_MARGIN, squared (no root): clear >= 0 and K^2 |p - p0|^2 <= clear^2
+    // (a ring still within its reach of its last sample, clear < 0, goes straight to its sample).
     const clear = last[at + 3] - reach - SKIP_MARGIN;
-    const K = moved2 < radius2 ? last[at + 4] : slope;
-    if (clear >= 0 && K * K * moved2 <= clear * clear) {
-      skipped++;
-      continue;
+    if (clear >= 0) {
+      const ex = px - last[at];
+      const ey = py - last[at + 1];
+      const ez = pz - last[at + 2];
+      const moved2 = ex * ex + ey * ey + ez * ez;
+      if ((moved2 < radius2 ? last[at + 4] : slope2) * moved2 <= clear * clear) {
+        skipped++;
+        continue;
+      }
     }
     slots[SAMPLE] = px;
     slots[SAMPLE + 1] = py;
@@ -354,8 +360,8 @@ function pairContact(
     last[at + 1] = py;
     last[at + 2] = pz;
     last[at + 3] = slots[SAMPLE] + blocks[block + 1];
-    last[at + 4] = blocks[block];
-    counts[0]++;
+    last[at + 4] = blocks[block] * blocks[block];
+    taken++;
     const depth = r - s * slots[SAMPLE];
     if (!(depth > 0)) continue;
     // World normal: R g = (columns . g) / s, normalised.
@@ -371,6 +377,7 @@ function pairContact(
     slots[sum + 3] += depth;
     if (depth > slots[sum + 4]) slots[sum + 4] = depth;
   }
+  counts[0] += taken;
   counts[1] += skipped;
 }
 
