@@ -580,21 +580,26 @@ export function sampleBoneField(field: BoneField, g: number, io: Float64Array, a
   const sy = nx * NODE_STRIDE_;
   const sz = nx * ny * NODE_STRIDE_;
   const p = (dims[d + 3] + (k * ny + j) * nx + i) * NODE_STRIDE_;
-  // The distance first, the gradient only where the distance is within the reach (one loop, no
-  // helper: a float returned from a call V8 does not inline is boxed).
-  for (let c = 0; c < NODE_STRIDE_; c++) {
+  // The distance first, the gradient only where the distance is within the reach (no helper: a float
+  // returned from a call V8 does not inline is boxed).
+  const x00 = nodes[p] + (nodes[p + sx] - nodes[p]) * tx;
+  const x10 = nodes[p + sy] + (nodes[p + sy + sx] - nodes[p + sy]) * tx;
+  const x01 = nodes[p + sz] + (nodes[p + sz + sx] - nodes[p + sz]) * tx;
+  const x11 = nodes[p + sz + sy] + (nodes[p + sz + sy + sx] - nodes[p + sz + sy]) * tx;
+  const y0 = x00 + (x10 - x00) * ty;
+  const y1 = x01 + (x11 - x01) * ty;
+  const distance = y0 + (y1 - y0) * tz + away;
+  io[at] = distance;
+  // (The gradient's floats stay 0 from above.)
+  if (distance >= reach) return;
+  for (let c = 1; c < NODE_STRIDE_; c++) {
     const q = p + c;
-    const x00 = nodes[q] + (nodes[q + sx] - nodes[q]) * tx;
-    const x10 = nodes[q + sy] + (nodes[q + sy + sx] - nodes[q + sy]) * tx;
-    const x01 = nodes[q + sz] + (nodes[q + sz + sx] - nodes[q + sz]) * tx;
-    const x11 = nodes[q + sz + sy] + (nodes[q + sz + sy + sx] - nodes[q + sz + sy]) * tx;
-    const y0 = x00 + (x10 - x00) * ty;
-    const y1 = x01 + (x11 - x01) * ty;
-    io[at + c] = y0 + (y1 - y0) * tz;
-    if (c === 0) {
-      io[at] += away;
-      // (The gradient's floats stay 0 from above.)
-      if (io[at] >= reach) return;
-    }
+    const g00 = nodes[q] + (nodes[q + sx] - nodes[q]) * tx;
+    const g10 = nodes[q + sy] + (nodes[q + sy + sx] - nodes[q + sy]) * tx;
+    const g01 = nodes[q + sz] + (nodes[q + sz + sx] - nodes[q + sz]) * tx;
+    const g11 = nodes[q + sz + sy] + (nodes[q + sz + sy + sx] - nodes[q + sz + sy]) * tx;
+    const g0 = g00 + (g10 - g00) * ty;
+    const g1 = g01 + (g11 - g01) * ty;
+    io[at + c] = g0 + (g1 - g0) * tz;
   }
 }
