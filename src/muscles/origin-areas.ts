@@ -13,10 +13,23 @@
 // trochanter (the vastus lateralis higher still, to the greater trochanter: the level taken is the one
 // the three share). The model marks the lesser trochanter: the psoas major's tendon is inserted into
 // it (Gray, the iliopsoas), its path's last site (psoas-P4, on the femur).
+// The arm has the same defect: MyoSuite's brachialis and the triceps' lateral and medial heads start
+// at mid-humerus (0.60, 0.43 and 0.47 of the way from the shoulder to the elbow; their bellies, at
+// 0.66, 0.49 and 0.52, the brachialis' thickest over the elbow), while "The Brachialis ... arises from
+// the lower half of the front of the humerus, commencing above at the insertion of the Deltoideus,
+// which it embraces by two angular processes"; of the Triceps brachii, "The lateral head arises from
+// the posterior surface of the body of the humerus, between the insertion of the Teres minor and the
+// upper part of the groove for the radial nerve", "The medial head arises from the posterior surface
+// of the body of the humerus, below the groove for the radial nerve; it is narrow and pointed above,
+// and extends from the insertion of the Teres major to within 2.5 cm. of the trochlea" (Gray, pages
+// 444-445). The model marks each of those insertions with the inserted muscle's humeral site, its
+// path's first (those paths run from the humerus to the trunk): the middle deltoid's (DELT2-P1, the
+// deltoid's lowest, at 0.47), the teres minor's (TMIN-P1, 0.04) and the teres major's (TMAJ-P1, 0.19).
 //
 // The origin area of such a muscle is the line from the top of its origin O to its path's first site
-// P1, both on P1's body (femur): O is P1 moved along the body's long axis (its frame's y: OpenSim's
-// and MyoSuite's femur frame runs from the hip centre at its origin down to the knee centre on -y) to
+// P1, both on P1's body (femur, humerus): O is P1 moved along the body's long axis (its frame's y:
+// OpenSim's and MyoSuite's femur and humerus frames run from the hip or shoulder centre at their
+// origin down to the knee or elbow centre on -y) to
 // the landmark's level, then onto the bone's surface when the bones are known (its distance field,
 // bone-field.ts): P1 sits on the shaft's surface, a point at its offset from the axis higher up may
 // be inside the bone or a few centimetres off it, as the shaft turns towards the neck.
@@ -32,11 +45,19 @@ import { splitSide } from './myo-names.ts';
 export const ORIGIN = { body: 0, x: 1, y: 2, z: 3, length: 4 } as const;
 export const ORIGIN_STRIDE = 5;
 
-/** Per muscle (base name): the muscle (base name) whose path's last site marks the top of its origin (see the header). */
-const ORIGIN_TOP: ReadonlyMap<string, string> = new Map([
-  ['vaslat', 'psoas'],
-  ['vasmed', 'psoas'],
-  ['vasint', 'psoas'],
+/**
+ * Per muscle (base name): the muscle (base name) whose path's first or last site marks the top of its
+ * origin (see the header): MuJoCo's paths run origin to insertion, so a muscle inserted into the bone
+ * marks it with its last site, one that arises from it with its first; the shoulder's muscles run from
+ * the humerus to the trunk, their insertions first.
+ */
+const ORIGIN_TOP: ReadonlyMap<string, { muscle: string; site: 'first' | 'last' }> = new Map([
+  ['vaslat', { muscle: 'psoas', site: 'last' }],
+  ['vasmed', { muscle: 'psoas', site: 'last' }],
+  ['vasint', { muscle: 'psoas', site: 'last' }],
+  ['BRA', { muscle: 'DELT2', site: 'first' }],
+  ['TRIlat', { muscle: 'TMIN', site: 'first' }],
+  ['TRImed', { muscle: 'TMAJ', site: 'first' }],
 ]);
 
 /** Newton steps that take O onto the bone's surface (its distance field; a few millimetres each). */
@@ -75,11 +96,11 @@ export function originAreas(model: BodyModel, set: MuscleSet, bones?: BoneField)
     out[m * ORIGIN_STRIDE + ORIGIN.body] = -1;
     const top = ORIGIN_TOP.get(splitSide(muscle.name)[0]);
     if (top === undefined) return;
-    const landmark = model.muscles.find((x) => x.name === `${top}_${muscle.side}`);
+    const landmark = model.muscles.find((x) => x.name === `${top.muscle}_${muscle.side}`);
     const first = pathSites(model, muscle.tendon)[0];
-    const last = landmark ? pathSites(model, landmark.tendon).at(-1) : undefined;
+    const last = landmark ? pathSites(model, landmark.tendon).at(top.site === 'first' ? 0 : -1) : undefined;
     if (first === undefined || last === undefined || model.siteBody[last] !== model.siteBody[first])
-      throw new OriginAreaError(`${muscle.name}: no ${top}_${muscle.side} site on its first site's body`);
+      throw new OriginAreaError(`${muscle.name}: no ${top.muscle}_${muscle.side} site on its first site's body`);
     const body = model.siteBody[first];
     const s = model.sitePos;
     const p = Float64Array.of(s[3 * first], s[3 * last + 1], s[3 * first + 2]);

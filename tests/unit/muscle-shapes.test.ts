@@ -457,52 +457,61 @@ describe('muscle shapes on MuJoCo paths', () => {
  */
 const VASTI_IN_FEMUR_PER_RING = 2;
 
+/** The other side's name of a muscle (_r <-> _l). */
+function mirrorName(name: string): string {
+  return name.endsWith('_r') ? name.replace(/_r$/, '_l') : name.replace(/_l$/, '_r');
+}
+
+/**
+ * Where the bellies of muscles `bases` (both sides) lie along bone `top`, subject 60 at rest: 0 at its
+ * body's origin (hip, shoulder), 1 at `bottom`'s (knee, elbow); their first ring, and their thickest (largest a b).
+ */
+function alongBone(top: string, bottom: string, bases: string[]): Map<string, { start: number; thickest: number }> {
+  const subject = muscleSubject('60', '60.asf');
+  const { evaluator, frame, world, index } = muscleRig(subject);
+  const W = subject.place(subject.rest, world);
+  evaluator.evaluate(W, frame);
+  const along = new Map<string, { start: number; thickest: number }>();
+  for (const side of ['r', 'l']) {
+    const a = new Float64Array(3);
+    const b = new Float64Array(3);
+    bodyPoint(
+      W,
+      model.bodies.findIndex((x) => x.name === `${top}_${side}`),
+      0,
+      0,
+      0,
+      a,
+      0,
+    );
+    bodyPoint(
+      W,
+      model.bodies.findIndex((x) => x.name === `${bottom}_${side}`),
+      0,
+      0,
+      0,
+      b,
+      0,
+    );
+    const axis = [0, 1, 2].map((c) => b[c] - a[c]);
+    const l2 = axis[0] ** 2 + axis[1] ** 2 + axis[2] ** 2;
+    const ring = (m: number, k: number, f: number) => frame.rings[m * MUSCLE_STRIDE + k * RING_STRIDE + f];
+    const fraction = (m: number, k: number) =>
+      [0, 1, 2].reduce((sum, c) => sum + (ring(m, k, RING.cx + c) - a[c]) * axis[c], 0) / l2;
+    for (const base of bases) {
+      const m = index.get(`${base}_${side}`)!;
+      let thickest = BELLY_FIRST;
+      const area = (k: number) => ring(m, k, RING.a) * ring(m, k, RING.b);
+      for (let k = BELLY_FIRST; k <= BELLY_LAST; k++) if (area(k) > area(thickest)) thickest = k;
+      along.set(`${base}_${side}`, { start: fraction(m, BELLY_FIRST), thickest: fraction(m, thickest) });
+    }
+  }
+  return along;
+}
+
 describe('muscle bellies and the bones (subject 60 at rest, through the app chain)', () => {
   it('starts the vasti in the upper third of the femur and swells them above its lower third', () => {
-    const subject = muscleSubject('60', '60.asf');
-    const { evaluator, frame, world, index } = muscleRig(subject);
-    const W = subject.place(subject.rest, world);
-    evaluator.evaluate(W, frame);
-    const along = new Map<string, [number, number]>();
-    for (const side of ['r', 'l']) {
-      // The femur's axis, hip centre (its body's origin) to knee centre (the tibia's).
-      const hip = new Float64Array(3);
-      const knee = new Float64Array(3);
-      bodyPoint(
-        W,
-        model.bodies.findIndex((b) => b.name === `femur_${side}`),
-        0,
-        0,
-        0,
-        hip,
-        0,
-      );
-      bodyPoint(
-        W,
-        model.bodies.findIndex((b) => b.name === `tibia_${side}`),
-        0,
-        0,
-        0,
-        knee,
-        0,
-      );
-      const axis = [0, 1, 2].map((c) => knee[c] - hip[c]);
-      const l2 = axis[0] ** 2 + axis[1] ** 2 + axis[2] ** 2;
-      /** Where ring k of muscle m lies along the femur: 0 at the hip, 1 at the knee. */
-      const fraction = (m: number, k: number) => {
-        const o = m * MUSCLE_STRIDE + k * RING_STRIDE;
-        return [0, 1, 2].reduce((sum, c) => sum + (frame.rings[o + RING.cx + c] - hip[c]) * axis[c], 0) / l2;
-      };
-      for (const base of ['vaslat', 'vasmed', 'vasint']) {
-        const m = index.get(`${base}_${side}`)!;
-        let thickest = BELLY_FIRST;
-        const area = (k: number) =>
-          frame.rings[m * MUSCLE_STRIDE + k * RING_STRIDE + RING.a] *
-          frame.rings[m * MUSCLE_STRIDE + k * RING_STRIDE + RING.b];
-        for (let k = BELLY_FIRST; k <= BELLY_LAST; k++) if (area(k) > area(thickest)) thickest = k;
-        along.set(`${base}_${side}`, [fraction(m, BELLY_FIRST), fraction(m, thickest)]);
-      }
-    }
+    const along = alongBone('femur', 'tibia', ['vaslat', 'vasmed', 'vasint']);
     // The vasti arise along the femur from the intertrochanteric line, the intermedius from its upper
     // two-thirds (Gray's Anatomy, 1918, pages 470-471: origin-areas.ts), so a belly starts in the
     // upper third; from there to the patella, at the knee, its middle (the ellipsoid's thickest) lies
@@ -510,13 +519,46 @@ describe('muscle bellies and the bones (subject 60 at rest, through the app chai
     // (the lesser trochanter's level), the thickest rings at 0.52, 0.53 and 0.52, both sides; on
     // MyoSuite's paths alone they started at 0.56, 0.59 and 0.57 (their first sites at 0.46, 0.52 and
     // 0.48) and swelled at 0.79 to 0.85 of the femur, a ball over the knee.
-    // Only the vasti have origin areas, each side's the mirror of the other's (z -> -z, body frame).
+    for (const [name, { start, thickest }] of along) {
+      expect(start, name).toBeLessThan(1 / 3);
+      expect(thickest, name).toBeLessThan(2 / 3);
+      const other = along.get(mirrorName(name))!;
+      expect(start, name).toBeCloseTo(other.start, 2);
+      expect(thickest, name).toBeCloseTo(other.thickest, 2);
+    }
+  });
+
+  it("starts the brachialis and the triceps' humeral heads where they arise on the humerus", () => {
+    const along = alongBone('humerus', 'ulna', ['BRA', 'TRIlat', 'TRImed']);
+    // Gray's Anatomy, 1918, pages 444-445 (origin-areas.ts): the brachialis arises from the lower
+    // half of the front of the humerus, from the deltoid's insertion down; the triceps' lateral head
+    // from the insertion of the teres minor (at the greater tubercle) to the radial groove, its medial
+    // head from the insertion of the teres major (the crest of the lesser tubercle) down. So the
+    // brachialis starts above the humerus' middle, the triceps' heads in its upper third. Measured
+    // (brachialis, lateral, medial head; shoulder 0, elbow 1): the bellies start at 0.47, 0.05 and 0.19
+    // (the middle deltoid's, the teres minor's and the teres major's humeral sites), both sides; on
+    // MyoSuite's paths alone at 0.66, 0.49 and 0.52 (their first sites at 0.60, 0.43 and 0.47), the
+    // brachialis thickest at 0.84, over the elbow (now 0.70).
+    for (const [name, { start }] of along) {
+      expect(start, name).toBeLessThan(name.startsWith('BRA') ? 1 / 2 : 1 / 3);
+      expect(start, name).toBeCloseTo(along.get(mirrorName(name))!.start, 2);
+    }
+    expect(along.get('BRA_r')!.thickest).toBeLessThan(0.75);
+    expect(along.get('BRA_l')!.thickest).toBeLessThan(0.75);
+  });
+
+  it("gives origin areas to the vasti, the brachialis and the triceps' humeral heads, sides mirrored", () => {
+    const subject = muscleSubject('60', '60.asf');
+    const index = new Map(subject.system.elements.map((e, i) => [e.name, i]));
+    const areas = new Set(['vaslat', 'vasmed', 'vasint', 'BRA', 'TRIlat', 'TRImed']);
+    // Each side's the mirror of the other's (z -> -z, body frame).
     const origins = subject.system.origins;
     subject.system.elements.forEach((e, m) => {
       const o = m * ORIGIN_STRIDE;
-      expect(origins[o + ORIGIN.body] >= 0, e.name).toBe(along.has(e.name));
-      if (e.side !== 'r' || !along.has(e.name)) return;
-      const l = index.get(e.name.replace(/_r$/, '_l'))! * ORIGIN_STRIDE;
+      const has = areas.has(e.name.replace(/_[lr]$/, ''));
+      expect(origins[o + ORIGIN.body] >= 0, e.name).toBe(has);
+      if (e.side !== 'r' || !has) return;
+      const l = index.get(mirrorName(e.name))! * ORIGIN_STRIDE;
       for (const [c, sign] of [
         [ORIGIN.x, 1],
         [ORIGIN.y, 1],
@@ -525,14 +567,6 @@ describe('muscle bellies and the bones (subject 60 at rest, through the app chai
       ] as const)
         expect(origins[l + c], e.name).toBeCloseTo(sign * origins[o + c], 4);
     });
-    for (const [name, [start, thickest]] of along) {
-      expect(start, name).toBeLessThan(1 / 3);
-      expect(thickest, name).toBeLessThan(2 / 3);
-      const [side, mirror] = name.endsWith('_r') ? ['_r', '_l'] : ['_l', '_r'];
-      const other = along.get(name.replace(side, mirror))!;
-      expect(start, name).toBeCloseTo(other[0], 2);
-      expect(thickest, name).toBeCloseTo(other[1], 2);
-    }
   });
 
   it('keeps most belly vertices out of the bone meshes', () => {
@@ -591,7 +625,9 @@ describe('muscle bellies and the bones (subject 60 at rest, through the app chai
       inside += k;
       total += end - first;
     });
-    // Measured: 5.12 % of all 69888 belly vertices (5.05 % before the vasti's origin areas laid their
+    // Measured: 5.18 % of all 69888 belly vertices (5.12 % before the brachialis' and the triceps'
+    // humeral heads' origin areas laid them along the humerus, the brachialis 25 of its 168 belly
+    // vertices in bones then, 14 and 20 before; 5.05 % before the vasti's origin areas laid their
     // whole bellies along the femur: origin-areas.ts; 5.16 % while a single muscle's rings on a bone
     // were flattened at their own size, not in the shape of its longest length: bone-contact.ts;
     // 5.20 % before the ulnae and tibiae were closed at build time, 5.21 % before the humeri and
