@@ -98,12 +98,12 @@ export function originAreas(model: BodyModel, set: MuscleSet, bones?: BoneField)
     if (top === undefined) return;
     const landmark = model.muscles.find((x) => x.name === `${top.muscle}_${muscle.side}`);
     const first = pathSites(model, muscle.tendon)[0];
-    const last = landmark ? pathSites(model, landmark.tendon).at(top.site === 'first' ? 0 : -1) : undefined;
-    if (first === undefined || last === undefined || model.siteBody[last] !== model.siteBody[first])
+    const mark = landmark ? pathSites(model, landmark.tendon).at(top.site === 'first' ? 0 : -1) : undefined;
+    if (first === undefined || mark === undefined || model.siteBody[mark] !== model.siteBody[first])
       throw new OriginAreaError(`${muscle.name}: no ${top.muscle}_${muscle.side} site on its first site's body`);
     const body = model.siteBody[first];
     const s = model.sitePos;
-    const p = Float64Array.of(s[3 * first], s[3 * last + 1], s[3 * first + 2]);
+    const p = Float64Array.of(s[3 * first], s[3 * mark + 1], s[3 * first + 2]);
     const g = bones?.gridOf[body] ?? -1;
     if (bones && g >= 0) ontoBone(bones, g, p);
     const o = m * ORIGIN_STRIDE;
