@@ -14,6 +14,7 @@ import {
   MAX_CLIP_BYTES,
   sniffClipText,
 } from '../../src/share/fetch-clip.ts';
+import { trickle } from './trickle-fetch.ts';
 
 /** The URL a fetch() call asked for, whichever of its three forms it came in. */
 const urlOf = (input: RequestInfo | URL): string => (input instanceof Request ? input.url : input.toString());
@@ -237,23 +238,6 @@ describe('a body that stops arriving after the headers', () => {
   afterEach(() => {
     vi.useRealTimers();
   });
-
-  /** A fetch whose body sends `chunks`, each `gapMs` after the previous one, then goes silent (never closes). */
-  function trickle(chunks: string[], gapMs: number, onCancel: () => void): typeof fetch {
-    return async () => {
-      let sent = 0;
-      return new Response(
-        new ReadableStream<Uint8Array>({
-          async pull(c) {
-            if (sent >= chunks.length) return new Promise<void>(() => undefined); // silent forever
-            await new Promise((r) => setTimeout(r, gapMs)); // the network's gap (fake timers: no real wait)
-            c.enqueue(new TextEncoder().encode(chunks[sent++]));
-          },
-          cancel: onCancel,
-        }),
-      );
-    };
-  }
 
   it('is cancelled FETCH_STALL_MS after the last byte, with a message naming the URL and the limit', async () => {
     vi.useFakeTimers();

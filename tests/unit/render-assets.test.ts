@@ -4,25 +4,9 @@ import { afterEach, describe, expect, it, vi } from 'vitest';
 
 import { FETCH_STALL_MS, MAX_FILE_BYTES } from '../../src/formats/limits.ts';
 import { fetchAsset } from '../../src/render/assets.ts';
+import { trickle } from './trickle-fetch.ts';
 
 const URL_ = 'https://h.example/anatomy/bones.bin';
-
-/** A fetch whose body sends `chunks` (each after `gapMs`), then nothing, forever. */
-function trickle(chunks: Uint8Array[], gapMs: number, onCancel: () => void = () => {}): typeof fetch {
-  return async () => {
-    let sent = 0;
-    return new Response(
-      new ReadableStream<Uint8Array>({
-        async pull(c) {
-          if (sent >= chunks.length) return new Promise<void>(() => undefined); // silent forever
-          await new Promise((r) => setTimeout(r, gapMs)); // the network's gap (fake timers: no real wait)
-          c.enqueue(chunks[sent++]);
-        },
-        cancel: onCancel,
-      }),
-    );
-  };
-}
 
 /** The rejection of `p` (fails the test if it resolves). */
 async function failure(p: Promise<unknown>): Promise<Error> {
